@@ -5,20 +5,60 @@ the machine hurts both alike. Targets (issue 2): batch rotation no slower than s
 within 1.5× of scipy; the DQ point transform within 1.6× of a 4×4 ``einsum`` and ≥ 20× faster than
 pytransform3d's ``batch_dq_prod_vector``; ScLERP at 1,000 values of t ≥ 4× faster than pytransform3d's
 ``dual_quaternions_sclerp``.
+
+Every comparison runs under two BLAS settings (issue 15), each in a fresh process because the setting must be
+made before numpy is imported: one BLAS thread (``OPENBLAS_NUM_THREADS=1`` etc.), and the machine's default (those
+variables removed: what a user gets, who does not set them). ``python benchmarks/bench_core.py --threads 1`` or
+``--threads default`` prints that setting's rows as JSON; without arguments it prints both settings' rows.
 """
 from __future__ import annotations
 
+import ctypes
+import json
 import os
+import subprocess
+import sys
 import timeit
 
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # one BLAS thread (see run.py)
-    os.environ.setdefault(_var, "1")
-
-import numpy as np  # noqa: E402  (after the thread setting)
+import numpy as np
 
 N = 1_000_000
 N_PT3D = 100_000      # also timed on 10⁵ points and scaled linearly: a conservative figure (it is faster per point there)
 N_T = 1_000
+THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+SETTINGS = ("1", "default")
+
+
+def thread_env(setting: str) -> dict:
+    """This process's environment with the BLAS thread variables set to 1 (setting "1") or removed ("default")."""
+    env = {k: v for k, v in os.environ.items() if k not in THREAD_VARS}
+    if setting == "1":
+        env.update(dict.fromkeys(THREAD_VARS, "1"))
+    elif setting != "default":
+        raise ValueError(f"thread setting: expected one of {SETTINGS}, got {setting!r}")
+    return env
+
+
+def blas_threads() -> int | None:
+    """The thread count numpy's OpenBLAS runs with in this process (None if it cannot be asked)."""
+    try:
+        with open("/proc/self/maps") as f:
+            libs = sorted({line.split()[-1] for line in f if "openblas" in line.lower() and "/" in line})
+        for path in libs:
+            lib = ctypes.CDLL(path)
+            for name in ("scipy_openblas_get_num_threads64_", "openblas_get_num_threads64_",
+                         "openblas_get_num_threads"):
+                if hasattr(lib, name):
+                    return int(getattr(lib, name)())
+    except OSError:
+        pass
+    return None
+
+
+def label(setting: str, threads: int | None) -> str:
+    if setting == "1":
+        return "1 BLAS thread"
+    return f"default BLAS threads ({threads if threads is not None else '?'})"
 
 
 def best_times(fns: dict, repeat: int = 7, number: int = 1) -> dict:
@@ -35,7 +75,8 @@ def verdict(ratio: float, limit: float, faster: bool = False) -> str:
     return "PASS" if ok else "FAIL"
 
 
-def run() -> list[tuple[str, float, str]]:
+def comparisons() -> list[tuple[str, float, str]]:
+    """The rows of every comparison, measured in this process (under whatever BLAS setting it has)."""
     from scipy.spatial.transform import Rotation
     import pytransform3d.trajectories as ptr
     from dqwalk import DualQuaternion, Quaternion, sclerp
@@ -106,6 +147,33 @@ def run() -> list[tuple[str, float, str]]:
     return rows
 
 
+def measure(setting: str) -> list[tuple[str, float, str]]:
+    """This process's rows, each name suffixed with its BLAS setting; the environment must match the setting."""
+    wanted = thread_env(setting)
+    if any(os.environ.get(k) != wanted.get(k) for k in THREAD_VARS):
+        raise RuntimeError(f"bench_core --threads {setting}: the BLAS thread variables of this process "
+                           f"({ {k: os.environ.get(k) for k in THREAD_VARS} }) do not match the setting")
+    tag = label(setting, blas_threads())
+    return [(f"{name} [{tag}]", value, note) for name, value, note in comparisons()]
+
+
+def run() -> list[tuple[str, float, str]]:
+    """Every comparison under each BLAS setting, each setting in its own fresh process (see the docstring)."""
+    rows = []
+    for setting in SETTINGS:
+        proc = subprocess.run([sys.executable, os.path.abspath(__file__), "--threads", setting],
+                              env=thread_env(setting), capture_output=True, text=True, timeout=900)
+        if proc.returncode != 0:
+            raise RuntimeError(f"bench_core --threads {setting} failed:\n{proc.stderr.strip()[-2000:]}")
+        rows += [tuple(r) for r in json.loads(proc.stdout.strip().splitlines()[-1])]
+    return rows
+
+
 if __name__ == "__main__":
-    for row in run():
-        print(*row, sep="  |  ")
+    if sys.argv[1:2] == ["--threads"] and len(sys.argv) == 3:
+        print(json.dumps(measure(sys.argv[2])))
+    elif len(sys.argv) == 1:
+        for row in run():
+            print(*row, sep="  |  ")
+    else:
+        sys.exit("usage: bench_core.py [--threads 1|default]")

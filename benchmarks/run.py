@@ -2,7 +2,8 @@
 
 Each module defines ``run() -> list[tuple[str, float, str]]``: rows of (name, value, note). A value is usually a
 ratio measured in the same run against a peer on the same machine (see the note); targets print PASS or FAIL in
-the note. ``python benchmarks/run.py core`` runs only the modules whose name contains "core".
+the note. ``python benchmarks/run.py core`` runs only the modules whose name contains "core". The machine's load
+average at the start and end is printed under the table (the machine may be shared: ratios move under load).
 """
 from __future__ import annotations
 
@@ -12,8 +13,10 @@ import sys
 import time
 from pathlib import Path
 
-# One BLAS thread for every contender, set before numpy is first imported: the peers' loops are single-threaded,
-# and on a shared machine a second BLAS thread measures contention rather than code
+# One BLAS thread for the modules measured in this process, set before numpy is first imported: the peers' loops
+# are single-threaded, and on a shared machine a second BLAS thread measures contention rather than code. Users do
+# not set it, so bench_core also measures every comparison with the machine's default BLAS threads, in a fresh
+# process whose environment has these variables removed (rows say which setting)
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
@@ -52,6 +55,7 @@ def format_table(rows: list[tuple[str, str, float, str]]) -> str:
 def main(argv: list[str]) -> int:
     pattern = argv[1] if len(argv) > 1 else ""
     rows, failed = [], 0
+    load0 = os.getloadavg()
     for path in discover(pattern):
         t0 = time.perf_counter()
         try:
@@ -67,6 +71,8 @@ def main(argv: list[str]) -> int:
     print(format_table(rows))
     passed = sum("PASS" in r[3] for r in rows)
     print(f"\n{passed} targets PASS, {failed} FAIL")
+    print("load average (1, 5, 15 min) at start {:.2f} {:.2f} {:.2f}, at end {:.2f} {:.2f} {:.2f} on {} CPUs"
+          .format(*load0, *os.getloadavg(), os.cpu_count()))
     return 0
 
 
