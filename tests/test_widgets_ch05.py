@@ -25,12 +25,39 @@ def test_blend2_matches_library_blend_and_is_rigid():
     b = -DualComplex.from_rotation_translation(-1.3, [0.0, -1.0])      # other hemisphere, same motion
     ws = np.linspace(0, 1, 7)
     q = ch05.blend2(a, b, ws)
-    lib = dual_complex_blend(DualComplex.from_array([a.to_array(), b.to_array()]), np.stack([ws, 1 - ws], -1))
+    lib = dual_complex_blend(DualComplex.concatenate([a, b]), np.stack([1 - ws, ws], -1))   # (1 − w)·a + w·b
     assert np.all(q.isclose(lib, up_to_sign=True))
     assert np.all(q.is_unit())
-    assert ch05.blend2(a, b, 1.0).isclose(a, up_to_sign=True)
     with pytest.raises(ValueError, match="finite weights"):
         ch05.blend2(a, b, np.nan)
+
+
+def test_blend_weight_is_the_weight_of_the_second_item():
+    """The course's convention (1 − w)·a + w·b, like lerp(a, b, w): w = 0 is a, w = 1 is b, 0.3 is 70 % a."""
+    a = DualComplex.from_rotation_translation(0.4, [1.0, 2.0])
+    b = DualComplex.from_rotation_translation(-1.3, [0.0, -1.0])
+    assert ch05.blend2(a, b, 0.0).isclose(a) and ch05.blend2(a, b, 1.0).isclose(b)
+    assert not ch05.blend2(a, b, 0.0).isclose(b)
+    assert ch05.blend2(a, b, 0.3).isclose((0.7 * a + 0.3 * b).normalized())
+    assert not ch05.blend2(a, b, 0.3).isclose((0.3 * a + 0.7 * b).normalized())
+    # two pure turns about the origin: the blend turns by the lerp of the angles, 70 % of the way from b back to a
+    ra, rb = DualComplex.from_rotation_translation(0.2), DualComplex.from_rotation_translation(1.0)
+    angle, _ = ch05.blend2(ra, rb, 0.3).to_rotation_translation()
+    assert angle == pytest.approx(np.arctan2(0.7 * np.sin(0.1) + 0.3 * np.sin(0.5),
+                                             0.7 * np.cos(0.1) + 0.3 * np.cos(0.5)) * 2, abs=1e-12)
+    assert 0.2 < angle < 0.6                                                    # nearer a's 0.2 than b's 1.0
+    Ma, Mb = a.to_matrix(), b.to_matrix()
+    assert np.allclose(ch05.matrix_blend2(a, b, 0.0), Ma) and np.allclose(ch05.matrix_blend2(a, b, 1.0), Mb)
+    assert np.allclose(ch05.matrix_blend2(a, b, 0.3), 0.7 * Ma + 0.3 * Mb)
+    r = ch05.interpolate_both(a, b, [0.0, 0.3, 1.0])                            # t = 0 at a, t = 1 at b
+    shape = ch05.sprite_2d()
+    assert np.allclose(r["dc"][0], a.apply(shape), atol=1e-12) and np.allclose(r["dc"][-1], b.apply(shape), atol=1e-12)
+    assert np.allclose(r["dc"][1], ch05.blend2(a, b, 0.3).apply(shape), atol=1e-12)
+    assert np.allclose(r["matrix"][-1], b.apply(shape), atol=1e-12)
+    s = ch05.compute_blend(weight=0.0, nx=5)
+    assert np.allclose(s["dc"], s["qa"].apply(s["shape"]), atol=1e-12)          # the widget at w = 0 shows a
+    s = ch05.compute_blend(weight=1.0, nx=5)
+    assert np.allclose(s["dc"], s["qb"].apply(s["shape"]), atol=1e-12)          # … and at w = 1 shows b
 
 
 def test_polygon_helpers():
@@ -41,8 +68,11 @@ def test_polygon_helpers():
 
 
 def test_compute_blend_70_30_numbers():
-    s = ch05.compute_blend(weight=0.7, turn=40.0)
+    s = ch05.compute_blend()                                                    # default w = 0.3: 70 % a + 30 % b
+    assert s["weight"] == 0.3
     assert s["area_dc"] == pytest.approx(1.0, abs=1e-12) and s["length_error_dc"] < 1e-12
+    assert s["q"].isclose((0.7 * s["qa"] + 0.3 * s["qb"]).normalized())
+    assert np.allclose(s["M"], 0.7 * s["qa"].to_matrix() + 0.3 * s["qb"].to_matrix())
     # det of 0.7 R(60°) + 0.3 R(−40°) = 0.49 + 0.09 + 0.42 cos 100°
     assert s["area_matrix"] == pytest.approx(0.58 + 0.42 * np.cos(np.radians(100)), abs=1e-12)
     assert s["length_error_matrix"] > 0.2
@@ -51,14 +81,27 @@ def test_compute_blend_70_30_numbers():
 
 
 def test_y_dependent_weights_and_rows_move_rigidly():
-    s = ch05.compute_blend(weight=1.0, turn=30.0, nx=9)
+    right_turn, left_turn = ch05.turns(30.0)[0], ch05.turns(30.0)[1]
+    assert right_turn.isclose(DualComplex.from_rotation_about(-np.radians(30.0), (256.0, 300.0)))
+    s = ch05.compute_blend(weight=0.0, turn=30.0, nx=9)                        # w = 0: the strongest bend
     w = s["row_weights"]
     assert np.allclose(w.sum(1), 1) and np.allclose(w[0], [1, 0]) and np.allclose(w[-1], [0, 1])
-    top = s["grid"][0]
-    right_turn = ch05.turns(30.0)[0]
+    assert np.all(np.diff(w[:, 0]) < 0)                                         # less right turn going down
+    top, bottom = s["grid"][0], s["grid"][-1]
+    assert np.allclose(top[:, 1], 600.0) and np.allclose(bottom[:, 1], 0.0)
     assert np.allclose(s["deformed"][0], right_turn.apply(top), atol=1e-9)   # the top row: the right turn alone
+    assert np.allclose(s["deformed"][-1], left_turn.apply(bottom), atol=1e-9)  # the bottom row: the left turn alone
+    flipped = ch05.compute_blend(weight=1.0, turn=30.0, nx=9)                  # w = 1: the mirror picture
+    assert np.allclose(flipped["deformed"][0], left_turn.apply(top), atol=1e-9)
+    s3 = ch05.compute_blend(weight=0.3, turn=30.0, nx=9)                       # "70 % right turn at the top"
+    assert np.allclose(s3["row_weights"][0], [0.7, 0.3]) and np.allclose(s3["row_weights"][-1], [0.3, 0.7])
+    top_blend = dual_complex_blend(ch05.turns(30.0), [0.7, 0.3])
+    assert np.allclose(s3["deformed"][0], top_blend.apply(top), atol=1e-9)
+    assert np.allclose(ch05.y_weights([600.0, 450.0, 300.0, 0.0], 600.0, 0.3),
+                       [[0.7, 0.3], [0.6, 0.4], [0.5, 0.5], [0.3, 0.7]])      # linear in y
     mid = ch05.compute_blend(weight=0.5, turn=30.0, nx=9)
     assert np.allclose(mid["deformed"], mid["grid"], atol=1e-9)              # 50 : 50 of ±30° about one centre
+    assert not np.allclose(s3["deformed"], s3["grid"], atol=1.0)
     with pytest.raises(ValueError, match="weight in \\[0, 1\\]"):
         ch05.compute_blend(weight=1.5)
     with pytest.raises(ValueError, match="turn in"):
@@ -84,7 +127,13 @@ def test_draws_demos_and_twins():
     box = ch05.compose_demo()
     assert box.last_state["matrix_error"] < 1e-12
     box = ch05.blend_demo()
-    assert box.last_state["weight"] == 0.7
+    assert box.last_state["weight"] == 0.3
+    fig = ch05.draw_blend(ch05.compute_blend(), new_figure((9, 4.2)), scale=0.2)
+    assert fig.axes[0].get_title().startswith("70% a + 30% b")
+    assert "top 70% right + 30% left" in fig.axes[1].get_title()
+    twin = ch05.blend_twin()
+    assert twin.params[0][1][twin.start[0]] == 0.3 and twin.params[1][1][twin.start[1]] == 40.0
+    assert 0.5 not in twin.params[0][1]
     for twin in (ch05.compose_twin(), ch05.blend_twin()):
         assert 8 <= len(twin) <= 40 and "<img" in twin._repr_html_()
 

@@ -67,7 +67,7 @@ def interpolation_collapse(study=None):
     return fig
 
 
-def y_blend_photo(weight=1.0, turn=30.0):
+def y_blend_photo(weight=0.0, turn=30.0):
     """The photograph and its y-dependent deformation (right turn at the top, left turn at the bottom)."""
     state = compute_blend(weight=weight, turn=turn, nx=41)
     fig = new_figure((9, 4.8))

@@ -2,6 +2,10 @@
 sprite (dual complex numbers against matrices) and a y-dependent blend of a right and a left turn that deforms
 (変形) a photograph, as in the talk.
 
+Blend weights follow the course: (1 − w)·a + w·b, so w is the weight of the second item (like lerp(a, b, t)):
+w = 0 gives a, w = 1 gives b, w = 0.3 is the talk's 70 % a : 30 % b. In the photograph a is the right turn and b
+the left turn; the top row gets (1 − w)·right + w·left, the bottom row w·right + (1 − w)·left.
+
 Pure ``compute_*`` functions (tested), ``draw_*(state, fig)``, ``*_demo()`` and ``*_twin()``; plus
 :func:`interpolate_both`, the numbers behind "matrix interpolation collapses midway".
 """
@@ -192,12 +196,15 @@ BLEND_PAIR = ((60.0, (2.0, 0.5)), (-40.0, (-0.5, 2.0)))
 
 
 def blend2(qa: DualComplex, qb: DualComplex, w) -> DualComplex:
-    """The rigid blend w·qa + (1 − w)·qb, normalised (qb flipped first if it lies in qa's other hemisphere).
+    """The rigid blend (1 − w)·qa + w·qb, normalised (qb flipped first if it lies in qa's other hemisphere):
+    w = 0 gives qa, w = 1 gives qb, like lerp(qa, qb, w).
 
     ``w`` may be an array (a batch of blends).
 
     >>> a, b = DualComplex.identity(), DualComplex.from_rotation_translation(np.pi / 2)
     >>> blend2(a, b, 0.5).isclose(DualComplex.from_rotation_translation(np.pi / 4))
+    True
+    >>> blend2(a, b, 0.25).isclose(DualComplex.from_rotation_translation(np.pi / 8))    # a quarter of the way to b
     True
     """
     w = np.asarray(w, dtype=float)
@@ -205,13 +212,13 @@ def blend2(qa: DualComplex, qb: DualComplex, w) -> DualComplex:
         raise ValueError(f"blend2: expected finite weights, got {w!r}")
     s = 1.0 if qa.a0 * qb.a0 + qa.a1 * qb.a1 >= 0 else -1.0
     w = w.item() if w.ndim == 0 else w
-    return (w * qa + (1 - w) * s * qb).normalized()
+    return ((1 - w) * qa + w * s * qb).normalized()
 
 
 def matrix_blend2(qa: DualComplex, qb: DualComplex, w) -> np.ndarray:
-    """The same blend of the 3×3 matrices, w·M(qa) + (1 − w)·M(qb): shape (..., 3, 3), not rigid in general."""
+    """The same blend of the 3×3 matrices, (1 − w)·M(qa) + w·M(qb): shape (..., 3, 3), not rigid in general."""
     w = np.asarray(w, dtype=float)[..., None, None]
-    return w * qa.to_matrix() + (1 - w) * qb.to_matrix()
+    return (1 - w) * qa.to_matrix() + w * qb.to_matrix()
 
 
 def interpolate_both(qa: DualComplex, qb: DualComplex, ts, shape=None) -> dict:
@@ -224,8 +231,8 @@ def interpolate_both(qa: DualComplex, qb: DualComplex, ts, shape=None) -> dict:
     """
     ts = np.asarray(ts, dtype=float)
     shape = sprite_2d() if shape is None else np.asarray(shape, dtype=float)
-    M = matrix_blend2(qa, qb, 1 - ts)
-    q = blend2(qa, qb, 1 - ts)
+    M = matrix_blend2(qa, qb, ts)
+    q = blend2(qa, qb, ts)
     pm = _apply_matrix(M, shape)
     pd = _apply_rows(q, np.broadcast_to(shape, (len(ts),) + shape.shape))
     a0, l0 = polygon_area(shape), edge_lengths(shape)
@@ -237,17 +244,24 @@ def interpolate_both(qa: DualComplex, qb: DualComplex, ts, shape=None) -> dict:
 
 def turns(turn_deg=40.0, centre=(256.0, 300.0)):
     """The talk's pair: a right turn (clockwise by ``turn_deg``) and a left turn (counter-clockwise), both about
-    ``centre`` (the middle of the photograph), as a DualComplex batch of shape (2,): [right, left]."""
+    ``centre`` (the middle of the photograph), as a DualComplex batch of shape (2,): [right, left] — a and b of
+    the y-dependent blend."""
     r = DualComplex.from_rotation_about(-np.radians(turn_deg), centre)
     l = DualComplex.from_rotation_about(np.radians(turn_deg), centre)
-    return DualComplex.from_array(np.stack([r.to_array(), l.to_array()]))
+    return DualComplex.concatenate([r, l])
 
 
 def y_weights(y, height, weight):
-    """Weights (..., 2) of [right turn, left turn] at heights y: the right turn gets ``weight`` at the top
-    (y = height) and 1 − ``weight`` at the bottom (y = 0), linearly in between; rows sum to one."""
+    """Weights (..., 2) of [right turn, left turn] (a and b) at heights y, in the course's (1 − w)·a + w·b: the top
+    row (y = height) gets (1 − w)·right + w·left, the bottom row (y = 0) w·right + (1 − w)·left, linearly in y in
+    between; rows sum to one. So w = 0 bends most (pure right turn on top, pure left turn below), w = 0.5 gives
+    50 : 50 everywhere (no bend), and w = 0.3 is 70 % right turn at the top.
+
+    >>> y_weights([600.0, 300.0, 0.0], 600.0, 0.3).round(2).tolist()
+    [[0.7, 0.3], [0.5, 0.5], [0.3, 0.7]]
+    """
     s = np.clip(np.asarray(y, dtype=float) / float(height), 0.0, 1.0)
-    wr = (1 - weight) + (2 * weight - 1) * s
+    wr = weight + (1 - 2 * weight) * s          # weight of the right turn: 1 − w at the top (s = 1), w at the bottom
     return np.stack([wr, 1 - wr], -1)
 
 
@@ -273,9 +287,10 @@ class Blend(Result):
     rigid_error: float
 
 
-def compute_blend(weight=0.7, turn=40.0, nx=33) -> Blend:
-    """The blend-weight widget's state: the 2-way blend w : (1 − w) of :data:`BLEND_PAIR` on the sprite, as
-    dual complex numbers and as matrices; and the y-dependent blend of :func:`turns` on the photograph's grid.
+def compute_blend(weight=0.3, turn=40.0, nx=33) -> Blend:
+    """The blend-weight widget's state: the 2-way blend (1 − w)·a + w·b of :data:`BLEND_PAIR` on the sprite (the
+    default w = 0.3 is the talk's 70 % a : 30 % b), as dual complex numbers and as matrices; and the y-dependent
+    blend of :func:`turns` on the photograph's grid (weights from :func:`y_weights`).
 
     Returns a :class:`Blend`: ``weight``, ``shape``, ``qa``, ``qb``, ``dc`` / ``matrix`` (the moved sprites),
     ``area_dc``, ``area_matrix``, ``length_error_dc``, ``length_error_matrix``, ``grid`` (ny, nx, 2),
@@ -327,7 +342,8 @@ def _photo_rgba(state, scale):
 
 
 def _photo_title(w):
-    return f"y-dependent blend: top {w:.0%} right turn, bottom {w:.0%} left turn"
+    return (f"y-dependent blend: top {1 - w:.0%} right + {w:.0%} left turn,\n"
+            f"bottom {w:.0%} right + {1 - w:.0%} left turn")
 
 
 def draw_photo(ax, state, scale=0.4):
@@ -343,7 +359,7 @@ def draw_photo(ax, state, scale=0.4):
 
 
 class BlendScene(Scene):
-    """Left: the sprite blended w : (1 − w) as dual complex numbers (filled, rigid) and as matrices (red,
+    """Left: the sprite blended (1 − w)·a + w·b as dual complex numbers (filled, rigid) and as matrices (red,
     shrunk); right: the photograph deformed by the y-dependent blend."""
     figsize = (9, 4.2)
     scale = 0.3          # pixels of the photograph per image unit: about the screen's at the live dpi
@@ -382,14 +398,14 @@ class BlendScene(Scene):
         lo[1] -= 1.2                                      # room for the legend
         lo, hi = _bucket(lo, hi, 1.0)
         self.set_limits(self.ax, (lo[0], hi[0]), (lo[1], hi[1]))
-        self.title.set_text(f"{w:.0%} a + {1 - w:.0%} b: area ×{s.area_dc:.3f} (dual complex), "
+        self.title.set_text(f"{1 - w:.0%} a + {w:.0%} b: area ×{s.area_dc:.3f} (dual complex), "
                             f"×{s.area_matrix:.3f} (matrices)")
         self.image.set_data(_photo_rgba(s, self.scale))
         self.title2.set_text(_photo_title(w))
 
 
 def draw_blend(state: Blend, fig, scale=0.4):
-    """Left: the sprite blended w : (1 − w) as dual complex numbers (filled, rigid) and as matrices (red,
+    """Left: the sprite blended (1 − w)·a + w·b as dual complex numbers (filled, rigid) and as matrices (red,
     shrunk); right: the photograph deformed by the y-dependent blend."""
     scene = BlendScene(fig)
     scene.scale = scale
@@ -403,22 +419,23 @@ def _blend_readout(state):
 
 
 def blend_demo():
-    """The blend-weight slider (the 70:30 case by default) and the turn angle of the y-dependent deformation."""
+    """The blend-weight slider w, the weight of b in (1 − w)·a + w·b (0.3 by default: the talk's 70 % a : 30 % b),
+    and the turn angle of the y-dependent deformation."""
     import ipywidgets as W
     controls = {
-        "weight": W.FloatSlider(value=0.7, min=0.0, max=1.0, step=0.05, description="weight w"),
+        "weight": W.FloatSlider(value=0.3, min=0.0, max=1.0, step=0.05, description="weight w"),
         "turn": W.FloatSlider(value=40.0, min=-90.0, max=90.0, step=5.0, description="turn °"),
     }
     return demo(compute_blend, BlendScene, controls, readout=_blend_readout)
 
 
 def blend_twin():
-    """Static twin over the weight (0 … 1) and the turn of the y-dependent deformation (0° … 60°); it opens on
-    the 70 : 30 case with a 40° turn."""
+    """Static twin over the weight w of b (0 … 1) and the turn of the y-dependent deformation (0° … 60°); it opens
+    on w = 0.3 (70 % a : 30 % b) with a 40° turn."""
     from ..twins import frame_grid
-    weights, turns_ = [0.0, 0.2, 0.4, 0.7, 1.0], [0.0, 20.0, 40.0, 60.0]   # (w = 0.5 would not deform)
+    weights, turns_ = [0.0, 0.3, 0.6, 0.8, 1.0], [0.0, 20.0, 40.0, 60.0]   # (w = 0.5 would not deform)
     from ._base import twin_renderer
     render = twin_renderer(BlendScene, compute_blend)
     return frame_grid(lambda w, a: render(weight=w, turn=a),
                       weights, turns_, "weight w", "turn (°)", fmt1="{:.1f}", fmt2="{:.0f}",
-                      start=(weights.index(0.7), turns_.index(40.0)), title="Blending two transforms")
+                      start=(weights.index(0.3), turns_.index(40.0)), title="Blending two transforms")
