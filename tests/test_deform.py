@@ -149,6 +149,113 @@ def test_rasterise_translates_the_picture():
     assert np.allclose(out[:, 10:50, :3], img / 255.0, atol=1e-5)
 
 
+def _rasterise_reference(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0.0)):
+    """The first, plain rasteriser (before the scanline one): every pixel of each triangle's bounding box is
+    tested by its barycentric coordinates; kept here as the reference the fast one must reproduce."""
+    a = np.asarray(image)
+    a = a.astype(np.float32) / 255 if a.dtype == np.uint8 else a.astype(np.float32)
+    if a.ndim == 2:
+        a = a[..., None]
+    g, f = np.asarray(grid, float), np.asarray(deformed, float)
+    x0, x1, y0, y1 = map(float, extent)
+    rows, cols = shape
+    sx, sy = cols / (x1 - x0), rows / (y1 - y0)
+    u = (f[..., 0] - x0) * sx - 0.5
+    v = (y1 - f[..., 1]) * sy - 0.5
+
+    def corners(arr):
+        a00, a01, a10, a11 = arr[:-1, :-1], arr[:-1, 1:], arr[1:, :-1], arr[1:, 1:]
+        return np.concatenate([np.stack([a00, a01, a10], -1).reshape(-1, 3),
+                               np.stack([a11, a10, a01], -1).reshape(-1, 3)])
+
+    U, V = corners(u), corners(v)
+    SX, SY = corners(g[..., 0]), corners(g[..., 1])
+    e1u, e1v = U[:, 1] - U[:, 0], V[:, 1] - V[:, 0]
+    e2u, e2v = U[:, 2] - U[:, 0], V[:, 2] - V[:, 0]
+    den = e1u * e2v - e1v * e2u
+    umin = np.maximum(np.ceil(U.min(1)), 0).astype(np.int64)
+    umax = np.minimum(np.floor(U.max(1)), cols - 1).astype(np.int64)
+    vmin = np.maximum(np.ceil(V.min(1)), 0).astype(np.int64)
+    vmax = np.minimum(np.floor(V.max(1)), rows - 1).astype(np.int64)
+    nu, nv = umax - umin + 1, vmax - vmin + 1
+    idx = np.nonzero((nu > 0) & (nv > 0) & (np.abs(den) > 1e-12))[0]
+    nu, nv = nu[idx], nv[idx]
+    counts = nu * nv
+    out = np.empty((rows, cols, 4), dtype=np.float32)
+    out[...] = np.asarray(background, dtype=np.float32)
+    tri = np.repeat(idx, counts)
+    local = np.arange(tri.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    nut = np.repeat(nu, counts)
+    pu, pv = umin[tri] + local % nut, vmin[tri] + local // nut
+    du, dv, dt = pu - U[tri, 0], pv - V[tri, 0], den[tri]
+    l1 = (du * e2v[tri] - dv * e2u[tri]) / dt
+    l2 = (e1u[tri] * dv - e1v[tri] * du) / dt
+    inside = (l1 >= -1e-9) & (l2 >= -1e-9) & (l1 + l2 <= 1 + 1e-9)
+    tri, pu, pv, l1, l2 = tri[inside], pu[inside], pv[inside], l1[inside], l2[inside]
+    src = np.stack([SX[tri, 0] + l1 * (SX[tri, 1] - SX[tri, 0]) + l2 * (SX[tri, 2] - SX[tri, 0]),
+                    SY[tri, 0] + l1 * (SY[tri, 1] - SY[tri, 0]) + l2 * (SY[tri, 2] - SY[tri, 0])], -1)
+    colour = sample_image(a, src)
+    if colour.shape[-1] == 1:
+        colour = np.repeat(colour, 3, axis=-1)
+    if colour.shape[-1] == 3:
+        colour = np.concatenate([colour, np.ones(colour.shape[:-1] + (1,), np.float32)], -1)
+    out[pv, pu] = colour
+    return out
+
+
+@pytest.mark.parametrize("handles", [
+    HANDLES,                                                                      # a mild deformation
+    [Handle((256.0, 430.0), angle=np.radians(170)), Handle((110.0, 180.0)), Handle((400.0, 180.0)),
+     Handle((256.0, 40.0), angle=np.radians(-170))],                              # folds over itself
+])
+@pytest.mark.parametrize("method", ["dc", "lbs"])
+def test_rasterise_matches_the_plain_reference(handles, method):
+    # the photo-sized grid on a random picture, onto a canvas with a margin, at two resolutions: the same
+    # pixels covered (folds included: the same triangle drawn last) and the same colours to float32 rounding
+    img = np.random.default_rng(5).integers(0, 256, (600, 512, 3), dtype=np.uint8)
+    f = deform_points(G, handles, method)
+    for shape in [(210, 208), (321, 318)]:
+        want = _rasterise_reference(img, G, f, (-160, 672, -120, 720), shape)
+        got = rasterise(img, G, f, (-160, 672, -120, 720), shape)
+        assert got.dtype == np.float32 and got.shape == want.shape
+        assert np.array_equal(got[..., 3] > 0, want[..., 3] > 0)
+        assert np.abs(got - want).max() < 1e-4
+
+
+def test_rasterise_bytes_grey_and_alpha():
+    img = _image()
+    g = grid_points(50.0, 60.0, nx=6)
+    f = deform_points(g, [Handle((10.0, 10.0), angle=0.5), Handle((40.0, 50.0))])
+    ext, shape = (-20, 70, -20, 80), (50, 45)
+    as_float = rasterise(img, g, f, ext, shape)
+    as_bytes = rasterise(img, g, f, ext, shape, dtype=np.uint8)
+    assert as_bytes.dtype == np.uint8
+    assert np.abs(as_bytes.astype(float) - np.round(as_float * 255)).max() <= 1
+    assert np.array_equal(as_bytes[0, 0], [255, 255, 255, 0])                  # the background, as bytes
+    grey = rasterise(img[..., 0], g, f, ext, shape)
+    assert np.allclose(grey[..., 1], grey[..., 0]) and np.allclose(grey[..., :3], as_float[..., :1], atol=1e-6)
+    rgba = np.concatenate([img, np.full(img.shape[:2] + (1,), 128, np.uint8)], -1)
+    half = rasterise(rgba, g, f, ext, shape, background=0.0)
+    covered = as_float[..., 3] > 0
+    assert np.allclose(half[covered, 3], 128 / 255) and np.all(half[~covered] == 0)
+    with pytest.raises(ValueError):
+        rasterise(img, g, f, ext, shape, dtype=np.float64)
+    with pytest.raises(ValueError):
+        rasterise(img, g, f, ext, shape, background=(1.0, 1.0, 1.0))
+
+
+def test_rasterise_sees_changes_of_a_writeable_image_and_caches_a_read_only_one():
+    img = _image()
+    g = grid_points(50.0, 60.0, nx=6)
+    first = rasterise(img, g, g, (0, 50, 0, 60), (60, 50))
+    img[...] = 0                                     # writeable: converted again on each call
+    assert rasterise(img, g, g, (0, 50, 0, 60), (60, 50))[..., :3].max() == 0 and first[..., :3].max() > 0
+    frozen = _image()
+    frozen.setflags(write=False)
+    again = [rasterise(frozen, g, g, (0, 50, 0, 60), (60, 50)) for _ in range(2)]
+    assert np.array_equal(again[0], again[1]) and np.allclose(again[0][..., :3], frozen / 255.0, atol=1e-5)
+
+
 def test_deform_image_keys_and_shapes():
     img = _image()
     r = deform_image(img, [Handle((25.0, 30.0), angle=0.2)], nx=9)

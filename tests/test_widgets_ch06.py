@@ -7,8 +7,8 @@ matplotlib.use("Agg")
 
 from dqwalk.deform import Handle, deform_points  # noqa: E402
 from dqwalk.widgets import _base  # noqa: E402
-from dqwalk.widgets.ch06 import (DEFAULTS, HANDLE_NAMES, compute_deformation, deformation_demo,  # noqa: E402
-                                 deformation_twin, draw_deformation, handles_from_params, photo)
+from dqwalk.widgets.ch06 import (DEFAULTS, HANDLE_NAMES, PhotoMesh, compute_deformation,  # noqa: E402
+                                 deformation_demo, deformation_twin, draw_deformation, handles_from_params, photo)
 
 
 def test_photo_is_the_sample_photograph():
@@ -40,14 +40,53 @@ def test_compute_at_rest_is_the_identity():
 
 
 def test_draw_shows_the_photo_deformed():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     s = compute_deformation(head_angle=45.0, head_tx=30.0)
     fig = draw_deformation(s, _base.new_figure((9, 5)))
     axes = fig.axes
     assert len(axes) == 2
-    pics = [ax.get_images()[0].get_array() for ax in axes]
-    assert all(p.shape[-1] == 4 and p[..., 3].mean() > 0.3 for p in pics)
-    assert not np.allclose(pics[0], pics[1])                    # DC and LBS differ
+    FigureCanvasAgg(fig).draw()
+    meshes = [[a for a in ax.get_children() if isinstance(a, PhotoMesh)] for ax in axes]
+    assert all(len(m) == 1 for m in meshes)
+    pics = [m[0].last_rgba for m in meshes]
+    assert all(p.dtype == np.uint8 and p.shape[-1] == 4 and (p[..., 3] > 0).mean() > 0.3 for p in pics)
+    assert not np.array_equal(pics[0], pics[1])                 # DC and LBS differ
+    # drawn at the canvas's own pixels: as many columns as the panel is wide on the canvas
+    for ax, p in zip(axes, pics):
+        assert abs(p.shape[1] - ax.bbox.width) <= 1 and abs(p.shape[0] - ax.bbox.height) <= 1
+
+
+def test_photo_mesh_shows_the_rasterised_photo_the_right_way_up():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    s = compute_deformation(head_angle=0.0)                     # at rest: the photograph itself
+    from matplotlib.figure import Figure
+    fig = Figure((4, 4), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    mesh = ax.add_artist(PhotoMesh((0.0, 512.0, 0.0, 600.0)))
+    mesh.set_mesh(s.grid, s.dc)
+    ax.set_xlim(0, 512)
+    ax.set_ylim(0, 600)
     fig.canvas.draw()
+    shown = np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(float)
+    # the canvas is 400 px square, the photo squeezed into it: compare with the photo sampled there
+    rows = ((np.arange(400) + 0.5) / 400 * 600).astype(int)
+    cols = ((np.arange(400) + 0.5) / 400 * 512).astype(int)
+    want = photo()[rows][:, cols].astype(float)
+    assert np.abs(shown - want).mean() < 12                     # same picture (box-filtered), not flipped
+    assert np.abs(shown[::-1] - want).mean() > 30
+
+
+def test_photo_levels_average_blocks():
+    from dqwalk.widgets.ch06 import photo_level
+    full = photo_level(1)
+    assert np.allclose(full, photo() / 255.0, atol=1e-6)
+    half = photo_level(2)
+    assert half.shape == (300, 256, 3) and not half.flags.writeable
+    assert np.allclose(half[10, 20], full[20:22, 40:42].mean(axis=(0, 1)), atol=1e-6)
+    with pytest.raises(ValueError):
+        photo_level(3)
 
 
 def test_demo_refreshes():

@@ -385,23 +385,156 @@ def sample_image(image, points) -> np.ndarray:
     return top * (1 - fr) + bot * fr
 
 
-def rasterise(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0.0)) -> np.ndarray:
-    """Draw ``image`` texture-mapped on the deformed grid: an RGBA float image of ``shape`` = (rows, cols)
-    covering ``extent`` = (x0, x1, y0, y1) (the order ``imshow`` takes).
+_TEXTURES: dict = {}
 
-    Each grid cell is split into two triangles; a triangle's deformed corners are rasterised and every output
-    pixel inside it looks up its source point by the triangle's affine map (inverse warping, piecewise affine),
-    then samples the image bilinearly. Uncovered pixels get ``background``. Where the map folds, the triangle
-    drawn last wins.
+
+def _texture(image) -> np.ndarray:
+    """The image as float32 colour planes (C, h, w) in [0, 1]: C = 3 (grey repeated; opaque) or 4 (with alpha).
+
+    Read-only arrays (like :func:`dqwalk.widgets.ch06.photo`) are converted once and kept: a slider move
+    rasterises the same photograph again and again.
+    """
+    key = None
+    if isinstance(image, np.ndarray) and not image.flags.writeable:
+        key = (id(image), image.shape, image.dtype.str)
+        hit = _TEXTURES.get(key)
+        if hit is not None and hit[0] is image:
+            return hit[1]
+    a = _as_image(image)
+    if a.shape[-1] == 1:
+        a = np.repeat(a, 3, axis=-1)
+    planes = np.ascontiguousarray(np.moveaxis(a, -1, 0), dtype=np.float32)
+    if key is not None:
+        if len(_TEXTURES) >= 8:
+            _TEXTURES.pop(next(iter(_TEXTURES)))
+        planes.setflags(write=False)
+        _TEXTURES[key] = (image, planes)     # holds the image, so its id stays its own
+    return planes
+
+
+def _triangles(arr):
+    """The grid's triangles as (T, 3) corner values: each cell (a00 a01 / a10 a11) gives (a00, a01, a10) and
+    (a11, a10, a01), all first triangles before all second ones (the drawing order)."""
+    a00, a01, a10, a11 = arr[:-1, :-1], arr[:-1, 1:], arr[1:, :-1], arr[1:, 1:]
+    t0 = np.stack([a00, a01, a10], -1).reshape(-1, 3)
+    t1 = np.stack([a11, a10, a01], -1).reshape(-1, 3)
+    return np.concatenate([t0, t1])
+
+
+def _cover(tex, grid, deformed, extent, rows, cols):
+    """Which output pixels the deformed triangles cover and their colours: flat pixel indices (N,) and float32
+    colours (C, N) from the texture planes ``tex`` (C, h, w), in drawing order (a pixel listed twice takes its last colour).
+
+    Scanline rasterisation, vectorised: for each triangle and each output row it crosses, the span of pixel
+    centres inside it comes from its barycentric coordinates l₁, l₂, 1 − l₁ − l₂ (each affine in the pixel
+    (u, v), each must be ≥ −1e-9: closed triangles, so shared edges leave no gap); along a span the source
+    point, affine in u too, advances by a constant step, and the texture is sampled bilinearly there.
+    """
+    h, w = tex.shape[1:]
+    x0, x1, y0, y1 = extent
+    sx, sy = cols / (x1 - x0), rows / (y1 - y0)
+    # output pixel coordinates of the deformed vertices (pixel (r, c) has its centre at u = c, v = r) and the
+    # texture coordinates of the source vertices (texel (r, c) has its centre at col = c, row = r)
+    U = _triangles((deformed[..., 0] - x0) * sx - 0.5)
+    V = _triangles((y1 - deformed[..., 1]) * sy - 0.5)
+    C = _triangles(grid[..., 0] - 0.5)
+    R = _triangles((h - 0.5) - grid[..., 1])
+    e1u, e1v = U[:, 1] - U[:, 0], V[:, 1] - V[:, 0]
+    e2u, e2v = U[:, 2] - U[:, 0], V[:, 2] - V[:, 0]
+    den = e1u * e2v - e1v * e2u
+    umin = np.maximum(np.ceil(U.min(1)), 0)
+    umax = np.minimum(np.floor(U.max(1)), cols - 1)
+    vmin = np.maximum(np.ceil(V.min(1)), 0).astype(np.int64)
+    vmax = np.minimum(np.floor(V.max(1)), rows - 1).astype(np.int64)
+    keep = np.nonzero((umax >= umin) & (vmax >= vmin) & (np.abs(den) > 1e-12))[0]
+    if keep.size == 0:
+        return np.zeros(0, np.int64), np.zeros((0, tex.shape[0]), np.float32)
+    U, V, C, R = U[keep], V[keep], C[keep], R[keep]
+    e1u, e1v, e2u, e2v, d = e1u[keep], e1v[keep], e2u[keep], e2v[keep], den[keep]
+    umin, umax, vmin, vmax = umin[keep], umax[keep], vmin[keep], vmax[keep]
+    # barycentrics as affine functions of the pixel: l = a·u + b·v + c
+    a1, b1 = e2v / d, -e2u / d
+    c1 = -(a1 * U[:, 0] + b1 * V[:, 0])
+    a2, b2 = -e1v / d, e1u / d
+    c2 = -(a2 * U[:, 0] + b2 * V[:, 0])
+    a3, b3, c3 = -a1 - a2, -b1 - b2, 1.0 - c1 - c2
+    # texture coordinates as affine functions of the pixel
+    dc1, dc2, dr1, dr2 = C[:, 1] - C[:, 0], C[:, 2] - C[:, 0], R[:, 1] - R[:, 0], R[:, 2] - R[:, 0]
+    ca, cb, cc = a1 * dc1 + a2 * dc2, b1 * dc1 + b2 * dc2, C[:, 0] + c1 * dc1 + c2 * dc2
+    ra, rb, rc = a1 * dr1 + a2 * dr2, b1 * dr1 + b2 * dr2, R[:, 0] + c1 * dr1 + c2 * dr2
+    # spans: one per (triangle, row crossed)
+    nrow = vmax - vmin + 1
+    st = np.repeat(np.arange(keep.size), nrow)
+    v = (vmin[st] + np.arange(st.size) - np.repeat(np.cumsum(nrow) - nrow, nrow)).astype(float)
+    lo, hi = umin[st], umax[st]
+    eps = 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for a, b, c in ((a1, b1, c1), (a2, b2, c2), (a3, b3, c3)):
+            al = a[st]
+            edge = (-eps - (b[st] * v + c[st])) / al           # where a·u + b·v + c = −eps along the row
+            lo = np.where(al > 0, np.maximum(lo, np.ceil(edge)), lo)
+            hi = np.where(al < 0, np.minimum(hi, np.floor(edge)), hi)
+            hi = np.where((al == 0) & (b[st] * v + c[st] < -eps), -1.0, hi)
+    n = np.maximum(hi - lo + 1, 0).astype(np.int64)
+    total = int(n.sum())
+    if total == 0:
+        return np.zeros(0, np.int64), np.zeros((0, tex.shape[0]), np.float32)
+    # pixel j (of all spans' pixels in a row) is pixel j − first(span) of its span, at u = lo + j − first(span)
+    first = (np.cumsum(n) - n).astype(float)
+    j = np.arange(total, dtype=float)
+    pix = (np.repeat(v * cols + lo - first, n) + j).astype(np.int64)
+    cas, ras = ca[st], ra[st]
+    col = np.repeat(cas * (lo - first) + cb[st] * v + cc[st], n) + j * np.repeat(cas, n)
+    row = np.repeat(ras * (lo - first) + rb[st] * v + rc[st], n) + j * np.repeat(ras, n)
+    # bilinear texture lookup, clamped to the border, one channel plane at a time (1-d gathers are quick)
+    np.clip(col, 0, w - 1, out=col)
+    np.clip(row, 0, h - 1, out=row)
+    c0 = np.minimum(col.astype(np.int32), w - 2)
+    r0 = np.minimum(row.astype(np.int32), h - 2)
+    fc = (col - c0).astype(np.float32)
+    fr = (row - r0).astype(np.float32)
+    i00 = r0 * np.int32(w) + c0
+    i01 = i00 + 1
+    i10 = i00 + w
+    i11 = i10 + 1
+    colour = np.empty((tex.shape[0], total), np.float32)
+    for plane, out in zip(tex.reshape(tex.shape[0], -1), colour):
+        top = np.take(plane, i00)
+        right = np.take(plane, i01)
+        right -= top
+        right *= fc
+        top += right
+        bot = np.take(plane, i10)
+        right = np.take(plane, i11)
+        right -= bot
+        right *= fc
+        bot += right
+        bot -= top
+        bot *= fr
+        np.add(top, bot, out=out)
+    return pix, colour
+
+
+def rasterise(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0.0), dtype=np.float32) -> np.ndarray:
+    """Draw ``image`` texture-mapped on the deformed grid: an RGBA image of ``shape`` = (rows, cols) covering
+    ``extent`` = (x0, x1, y0, y1) (the order ``imshow`` takes), float32 in [0, 1] or (``dtype=np.uint8``) bytes.
+
+    Each grid cell is split into two triangles; every output pixel whose centre lies in a deformed triangle
+    looks up its source point by the triangle's affine map (inverse warping, piecewise affine), then samples
+    the image bilinearly (as :func:`sample_image`). Uncovered pixels get ``background``. Where the map folds,
+    the triangle drawn last wins (cells row by row, first the upper-left triangles, then the lower-right ones).
+    The grid gives the source points in the image's units, so a grid scaled by ½ maps a half-size copy.
 
     Parameters
     ----------
-    image : array (h, w[, C]) — uint8 or float in [0, 1]
+    image : array (h, w[, C]) — uint8 or float in [0, 1] (a read-only array's conversion is cached)
     grid, deformed : arrays (ny, nx, 2) — grid points in image units and where they moved
     extent : (x0, x1, y0, y1) of the output in image units
     shape : (rows, cols) of the output
+    background : RGBA in [0, 1] of the pixels no triangle covers
+    dtype : ``np.float32`` (values in [0, 1]) or ``np.uint8`` (0–255, rounded: what a canvas takes)
     """
-    a = _as_image(image)
+    tex = _texture(image)
     g = np.asarray(grid, dtype=float)
     f = np.asarray(deformed, dtype=float)
     if g.ndim != 3 or g.shape[-1] != 2 or f.shape != g.shape or min(g.shape[:2]) < 2:
@@ -414,57 +547,24 @@ def rasterise(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0
     if rows < 1 or cols < 1:
         raise ValueError(f"rasterise: expected a positive output shape (rows, cols), got {shape}")
     check_finite([f], "rasterise(deformed)")
-    sx, sy = cols / (x1 - x0), rows / (y1 - y0)
-    # output pixel coordinates of the deformed vertices: pixel (r, c) has its centre at (c, r)
-    u = (f[..., 0] - x0) * sx - 0.5
-    v = (y1 - f[..., 1]) * sy - 0.5
-
-    def corners(arr):
-        a00, a01, a10, a11 = arr[:-1, :-1], arr[:-1, 1:], arr[1:, :-1], arr[1:, 1:]
-        t0 = np.stack([a00, a01, a10], -1).reshape(-1, 3)
-        t1 = np.stack([a11, a10, a01], -1).reshape(-1, 3)
-        return np.concatenate([t0, t1])
-
-    U, V = corners(u), corners(v)                         # (T, 3) output pixel coordinates
-    SX, SY = corners(g[..., 0]), corners(g[..., 1])       # (T, 3) source points
-    e1u, e1v = U[:, 1] - U[:, 0], V[:, 1] - V[:, 0]
-    e2u, e2v = U[:, 2] - U[:, 0], V[:, 2] - V[:, 0]
-    den = e1u * e2v - e1v * e2u
-    umin = np.maximum(np.ceil(U.min(1)), 0).astype(np.int64)
-    umax = np.minimum(np.floor(U.max(1)), cols - 1).astype(np.int64)
-    vmin = np.maximum(np.ceil(V.min(1)), 0).astype(np.int64)
-    vmax = np.minimum(np.floor(V.max(1)), rows - 1).astype(np.int64)
-    nu, nv = umax - umin + 1, vmax - vmin + 1
-    keep = (nu > 0) & (nv > 0) & (np.abs(den) > 1e-12)
-    idx = np.nonzero(keep)[0]
-    nu, nv = nu[idx], nv[idx]
-    counts = nu * nv
-    out = np.empty((rows, cols, 4), dtype=np.float32)
-    out[...] = np.asarray(background, dtype=np.float32)
-    if counts.sum() == 0:
-        return out
-    tri = np.repeat(idx, counts)
-    start = np.repeat(np.cumsum(counts) - counts, counts)
-    local = np.arange(tri.size) - start
-    nut = np.repeat(nu, counts)
-    pu = umin[tri] + local % nut
-    pv = vmin[tri] + local // nut
-    du, dv = pu - U[tri, 0], pv - V[tri, 0]
-    dt = den[tri]
-    l1 = (du * e2v[tri] - dv * e2u[tri]) / dt
-    l2 = (e1u[tri] * dv - e1v[tri] * du) / dt
-    eps = 1e-9
-    inside = (l1 >= -eps) & (l2 >= -eps) & (l1 + l2 <= 1 + eps)
-    tri, pu, pv, l1, l2 = tri[inside], pu[inside], pv[inside], l1[inside], l2[inside]
-    src = np.empty(tri.shape + (2,), dtype=float)
-    src[:, 0] = SX[tri, 0] + l1 * (SX[tri, 1] - SX[tri, 0]) + l2 * (SX[tri, 2] - SX[tri, 0])
-    src[:, 1] = SY[tri, 0] + l1 * (SY[tri, 1] - SY[tri, 0]) + l2 * (SY[tri, 2] - SY[tri, 0])
-    colour = sample_image(a, src)
-    if colour.shape[-1] == 1:
-        colour = np.repeat(colour, 3, axis=-1)
-    if colour.shape[-1] == 3:
-        colour = np.concatenate([colour, np.ones(colour.shape[:-1] + (1,), np.float32)], -1)
-    out[pv, pu] = colour
+    bg = np.asarray(background, dtype=np.float32)
+    if bg.shape not in ((), (4,)) or not np.all((bg >= 0) & (bg <= 1)):
+        raise ValueError(f"rasterise: expected an RGBA background in [0, 1], got {background!r}")
+    as_bytes = np.dtype(dtype) == np.uint8
+    if not as_bytes and np.dtype(dtype) != np.float32:
+        raise ValueError(f"rasterise: expected dtype np.float32 or np.uint8, got {dtype!r}")
+    out = np.empty((rows, cols, 4), dtype=np.uint8 if as_bytes else np.float32)
+    out[...] = np.round(bg * 255) if as_bytes else bg
+    pix, colour = _cover(tex, g, f, (x0, x1, y0, y1), rows, cols)
+    flat = out.reshape(-1, 4)
+    for c, plane in enumerate(colour):
+        if as_bytes:
+            np.clip(plane, 0.0, 1.0, out=plane)
+            plane *= 255.0
+            plane += 0.5            # the assignment truncates: this rounds
+        flat[pix, c] = plane
+    if len(colour) == 3:
+        flat[pix, 3] = 255 if as_bytes else 1.0
     return out
 
 

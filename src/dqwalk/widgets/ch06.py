@@ -2,7 +2,9 @@
 dual complex numbers and, beside it, as matrices (LBS).
 
 ``compute(**params)`` blends and applies on the deformation grid (the part that must stay under 16 ms);
-``draw(state, fig)`` texture-maps the photograph on both deformed grids and marks the handles.
+``draw_deformation(state, fig)`` texture-maps the photograph on both deformed grids and marks the handles; the
+pictures are rasterised at draw time at the canvas's own pixels (:class:`PhotoMesh`), so a slider move costs two
+rasterisations at screen resolution and no resampling.
 """
 from __future__ import annotations
 
@@ -11,13 +13,16 @@ from functools import lru_cache
 
 import numpy as np
 
+from matplotlib.artist import Artist
+from matplotlib.transforms import offset_copy
+
 from ..deform import (Handle, deform_points, grid_points, handle_transforms, jacobian_determinant,
                       local_linear_parts, rasterise)
 from ._base import Result, Scene
 
 __all__ = ["photo", "HANDLE_NAMES", "DEFAULT_POSITIONS", "CANVAS", "DEFAULTS", "handles_from_params",
            "compute_deformation", "draw_deformation", "deformation_demo", "deformation_twin", "PHOTO_CREDIT",
-           "Deformation", "DeformationScene"]
+           "Deformation", "DeformationScene", "PhotoMesh", "photo_level"]
 
 #: Where the photograph comes from (shipped with matplotlib as sample data).
 PHOTO_CREDIT = ("Rear Admiral Grace M. Hopper, official U.S. Navy photograph (public domain), from matplotlib's "
@@ -29,8 +34,6 @@ DEFAULT_POSITIONS = {"head": (256.0, 430.0), "left": (110.0, 180.0), "right": (4
                      "waist": (256.0, 40.0)}
 #: The canvas the deformed photograph is drawn on: the photo's [0, 512] × [0, 600] plus a margin.
 CANVAS = (-160.0, 672.0, -120.0, 720.0)
-#: Output pixels per image unit in the widget (half resolution keeps the redraw quick).
-SCALE = 0.5
 #: Default grid resolution: vertices across the photograph.
 NX = 33
 
@@ -119,9 +122,88 @@ def draw_handles(ax, handles, labels=True):
                         bbox=dict(boxstyle="round,pad=0.15", fc="C3", ec="none", alpha=0.8))
 
 
-def _canvas_shape(scale=SCALE):
-    x0, x1, y0, y1 = CANVAS
-    return (int(round((y1 - y0) * scale)), int(round((x1 - x0) * scale)))
+@lru_cache(maxsize=4)
+def photo_level(k: int) -> np.ndarray:
+    """The photograph shrunk k times (k = 1, 2, 4 or 8) by averaging k × k blocks: float32 (600/k, 512/k, 3) in
+    [0, 1], read-only. Drawn at about one texel per screen pixel, it does not alias as the full photo would."""
+    if k not in (1, 2, 4, 8):
+        raise ValueError(f"photo_level: expected k in (1, 2, 4, 8), got {k!r}")
+    img = photo().astype(np.float32) / np.float32(255)
+    h, w = img.shape[:2]
+    out = img.reshape(h // k, k, w // k, k, 3).mean(axis=(1, 3), dtype=np.float32)
+    out.setflags(write=False)
+    return out
+
+
+class PhotoMesh(Artist):
+    """The photograph texture-mapped on a deformed grid (:func:`dqwalk.deform.rasterise`), rasterised when drawn
+    at exactly the canvas pixels the extent covers — no resampling afterwards, whatever the dpi — from the
+    :func:`photo_level` whose texels are closest to (and not smaller than) those pixels."""
+
+    zorder = 0
+
+    def __init__(self, extent):
+        super().__init__()
+        self.extent = tuple(map(float, extent))
+        self._mesh = None
+        self._version = 0
+        self._cached = (None, None)
+        #: the last rasterised picture (rows, cols, 4) uint8, bottom row first, and the data extent it covers
+        self.last_rgba = None
+        self.last_extent = None
+
+    def set_mesh(self, grid, deformed):
+        """The source grid (ny, nx, 2) in photo units and where its points moved."""
+        self._mesh = (np.asarray(grid, float), np.asarray(deformed, float))
+        self._version += 1
+        self.stale = True
+
+    def _pixels(self, renderer):
+        """Integer pixel box (l, b, r, t) of the extent within the axes, in magnified device pixels."""
+        mag = renderer.get_image_magnification()
+        x0, x1, y0, y1 = self.extent
+        (X0, Y0), (X1, Y1) = self.axes.transData.transform([(x0, y0), (x1, y1)]) * mag
+        bb = self.axes.bbox
+        l, r = max(min(X0, X1), bb.x0 * mag), min(max(X0, X1), bb.x1 * mag)
+        b, t = max(min(Y0, Y1), bb.y0 * mag), min(max(Y0, Y1), bb.y1 * mag)
+        return mag, int(np.floor(l + 0.5)), int(np.floor(b + 0.5)), int(np.floor(r + 0.5)), int(np.floor(t + 0.5))
+
+    def get_window_extent(self, renderer=None):
+        from matplotlib.transforms import Bbox
+        if renderer is None:
+            renderer = self.get_figure(root=True)._get_renderer()
+        mag, l, b, r, t = self._pixels(renderer)
+        return Bbox([[l / mag, b / mag], [r / mag, t / mag]])
+
+    def draw(self, renderer):
+        if not self.get_visible() or self._mesh is None:
+            return
+        mag, l, b, r, t = self._pixels(renderer)
+        if r <= l or t <= b:
+            return
+        inv = self.axes.transData.inverted()
+        (ex0, ey0), (ex1, ey1) = inv.transform([(l / mag, b / mag), (r / mag, t / mag)])
+        ext = (ex0, ex1, ey0, ey1)
+        key = (self._version, l, b, r, t, mag)
+        if self._cached[0] != key:
+            cols, rows = r - l, t - b
+            per_unit = cols / (ex1 - ex0)               # canvas pixels per photo unit
+            k = 1
+            while k < 8 and 2 * k * per_unit <= 1.0:
+                k *= 2
+            grid, deformed = self._mesh
+            flipped = deformed.copy()                     # mirrored in y: the canvas takes rows bottom-up
+            flipped[..., 1] = (ey0 + ey1) - flipped[..., 1]
+            rgba = rasterise(photo_level(k), grid / k, flipped, ext, (rows, cols), dtype=np.uint8)
+            self._cached = (key, rgba)
+        rgba = self._cached[1]
+        self.last_rgba, self.last_extent = rgba, ext
+        gc = renderer.new_gc()
+        self._set_gc_clip(gc)
+        gc.set_alpha(self.get_alpha())
+        renderer.draw_image(gc, l / mag, b / mag, rgba)
+        gc.restore()
+        self.stale = False
 
 
 _TITLES = {"dc": "dual complex blend (each point's own transform rigid)", "lbs": "matrix blend, LBS"}
@@ -130,60 +212,71 @@ _TITLES = {"dc": "dual complex blend (each point's own transform rigid)", "lbs":
 class DeformationScene(Scene):
     """Two panels: the photograph texture-mapped on the dual complex deformation and on the LBS one."""
     figsize = (9, 5)
-    scale = SCALE
     handle_labels = True
+    #: each panel's smallest area ratio under its title (the live widget's readout says it instead: a text
+    #: that changes on every move is the dearest thing to draw after the pictures)
+    ratio_text = True
     image_format = "jpeg"   # a photograph: JPEG is ten times smaller than PNG and quicker to encode
 
     def build(self):
         axes = self.fig.subplots(1, 2, sharex=True, sharey=True)
         self.panels = []
         for ax, key in zip(axes, ("dc", "lbs")):
-            image = self.moving(ax.imshow(np.zeros((2, 2, 4)), extent=CANVAS, interpolation="bilinear"))
-            marks = []
-            for name in HANDLE_NAMES:
-                ring_w = self.moving(ax.plot([0], [0], "o", ms=9, mfc="none", mec="white", mew=2.2, zorder=5)[0])
-                ring = self.moving(ax.plot([0], [0], "o", ms=9, mfc="none", mec="C3", mew=1.2, zorder=5)[0])
-                tick = self.moving(ax.plot([0, 0], [0, 0], "-", color="C3", lw=2.5, zorder=6)[0])
-                dot = self.moving(ax.plot([0], [0], "o", ms=6, color="C3", mec="white", zorder=7)[0])
-                label = self.moving(ax.text(0, 0, name, color="C3", fontsize=8, fontweight="bold", zorder=8,
-                                            visible=self.handle_labels))
-                marks.append((ring_w, ring, tick, dot, label))
-            title = self.moving(ax.set_title(" \n ", fontsize=9))
+            picture = self.moving(ax.add_artist(PhotoMesh(CANVAS)))
+            n = len(HANDLE_NAMES)
+            # one artist per kind of mark, for all four handles (a blit draws each moving artist)
+            rings_w = self.moving(ax.plot(np.zeros(n), np.zeros(n), "o", ms=9, mfc="none", mec="white", mew=2.2,
+                                          zorder=5)[0])
+            rings = self.moving(ax.plot(np.zeros(n), np.zeros(n), "o", ms=9, mfc="none", mec="C3", mew=1.2,
+                                        zorder=5)[0])
+            ticks = self.moving(ax.plot(np.zeros(3 * n), np.zeros(3 * n), "-", color="C3", lw=2.5, zorder=6)[0])
+            dots = self.moving(ax.plot(np.zeros(n), np.zeros(n), "o", ms=6, color="C3", mec="white",
+                                       zorder=7)[0])
+            labels = [self.moving(ax.text(0, 0, name, color="C3", fontsize=8, fontweight="bold", zorder=8))
+                      for name in HANDLE_NAMES] if self.handle_labels else []
+            ratio = None
+            if self.ratio_text:
+                ax.set_title(_TITLES[key], fontsize=9, pad=14)
+                ratio = self.moving(ax.text(0.5, 1.0, " ", ha="center", va="bottom", fontsize=9,
+                                            transform=offset_copy(ax.transAxes, self.fig, y=2, units="points")))
+            else:
+                ax.set_title(_TITLES[key], fontsize=9)
             ax.set_xlim(CANVAS[:2])
             ax.set_ylim(CANVAS[2:])
             ax.set_aspect("equal")
             ax.set_xticks([])
             ax.set_yticks([])
-            self.panels.append((key, image, marks, title))
+            self.panels.append((key, picture, (rings_w, rings, ticks, dots), labels, ratio))
 
     def update(self, s: Deformation):
-        img = photo()
-        shape = _canvas_shape(self.scale)
         q = handle_transforms(s.handles)
-        for key, image, marks, title in self.panels:
-            image.set_data(rasterise(img, s.grid, getattr(s, key), CANVAS, shape))
-            for k, (h, (ring_w, ring, tick, dot, label)) in enumerate(zip(s.handles, marks)):
-                p = np.asarray(h.position)
-                moved, end = q[k].apply(p), q[k].apply(p + [0.0, 45.0])
-                ring_w.set_data([p[0]], [p[1]])
-                ring.set_data([p[0]], [p[1]])
-                tick.set_data([moved[0], end[0]], [moved[1], end[1]])
-                dot.set_data([moved[0]], [moved[1]])
-                label.set_position((moved[0] + 14, moved[1] + 14))
-            title.set_text(f"{_TITLES[key]}\nsmallest area ratio {getattr(s, 'det_' + key).min():.2f}")
+        p = np.array([h.position for h in s.handles], float)
+        moved = np.array([q[k].apply(p[k]) for k in range(len(p))])
+        end = np.array([q[k].apply(p[k] + [0.0, 45.0]) for k in range(len(p))])
+        seg = np.full((len(p), 3, 2), np.nan)        # tick k: moved → end, then a gap
+        seg[:, 0], seg[:, 1] = moved, end
+        seg = seg.reshape(-1, 2)
+        for key, picture, (rings_w, rings, ticks, dots), labels, ratio in self.panels:
+            picture.set_mesh(s.grid, getattr(s, key))
+            rings_w.set_data(p[:, 0], p[:, 1])
+            rings.set_data(p[:, 0], p[:, 1])
+            ticks.set_data(seg[:, 0], seg[:, 1])
+            dots.set_data(moved[:, 0], moved[:, 1])
+            for label, m in zip(labels, moved):
+                label.set_position((m[0] + 14, m[1] + 14))
+            if ratio is not None:
+                ratio.set_text(f"smallest area ratio {getattr(s, 'det_' + key).min():.2f}")
 
 
 class LiveDeformationScene(DeformationScene):
-    """The live widget's scene: the photograph at about the screen's resolution, handles named by the tabs."""
-    scale = 0.25
+    """The live widget's scene: handles named by the tabs, the area ratios in the readout under the picture."""
     handle_labels = False
+    ratio_text = False
 
 
-def draw_deformation(state: Deformation, fig, scale=SCALE):
+def draw_deformation(state: Deformation, fig):
     """Two panels: the photograph texture-mapped on the dual complex deformation and on the LBS one."""
-    scene = DeformationScene(fig)
-    scene.scale = scale
-    return scene.render(state)
+    return DeformationScene(fig).render(state)
 
 
 def _readout(state):
@@ -219,17 +312,13 @@ def deformation_demo():
     return box
 
 
-class _TwinDeformationScene(DeformationScene):
-    scale = 0.3
-
-
 def deformation_twin(values=None):
     """Static twin over the head handle's rotation (degrees) and its move along x (other sliders at their
     defaults); it opens on a 90° turn. ``values`` replaces the rotations (then the move stays 0)."""
     from ..twins import frame_grid, frame_strip
     from ._base import twin_renderer
 
-    render = twin_renderer(_TwinDeformationScene, compute_deformation)
+    render = twin_renderer(DeformationScene, compute_deformation)
     title = "Turning the head handle: dual complex blend (left) and LBS (right)"
     if values is not None:
         return frame_strip(lambda a: render(head_angle=a), list(values), "head rotation (degrees)", fmt="{:.0f}°",
