@@ -12,9 +12,10 @@ import sys
 
 import numpy as np
 
-__all__ = ["is_symbolic", "is_numeric", "is_scalar", "sqrt", "sin", "cos", "tan", "exp", "log", "atan2", "sign",
-           "hypot", "abs_", "sinc_half", "one", "half", "any_zero", "any_below", "hemisphere_sign", "sin_over",
-           "to_scalar_or_array", "isclose_components", "equals_components"]
+__all__ = ["is_symbolic", "is_numeric", "is_exact", "holds_symbols", "numeric_or_symbolic", "is_scalar", "sqrt",
+           "sin", "cos", "tan", "exp", "log", "atan2", "sign", "hypot", "abs_", "sinc_half", "one", "zero", "half",
+           "as_float", "matrix", "unit_or", "atan2_over", "any_zero", "any_below", "any_where", "hemisphere_sign",
+           "sin_over", "to_scalar_or_array", "isclose_components", "equals_components"]
 
 
 def is_symbolic(*xs) -> bool:
@@ -38,14 +39,62 @@ def is_numeric(*xs) -> bool:
     return not is_symbolic(*xs)
 
 
+def is_exact(*xs) -> bool:
+    """True when any argument is symbolic: a sympy object, or an object array (how a batch or a vector of
+    sympy expressions is stored). The number types compute exactly for these and with floats otherwise.
+
+    >>> import sympy as sp
+    >>> is_exact(np.array([sp.Symbol('x'), 1], dtype=object)), is_exact(np.zeros(3), 2.0)
+    (True, False)
+    """
+    return any(isinstance(x, np.ndarray) and x.dtype == object for x in xs) or is_symbolic(*xs)
+
+
+def holds_symbols(a) -> bool:
+    """True when a is a sympy object or an array or (nested) sequence holding one (for the numeric edge:
+    values that are not validated).
+
+    >>> import sympy as sp
+    >>> holds_symbols([1.0, sp.Symbol('x')]), holds_symbols(np.array([1.0, 2.0], dtype=object))
+    (True, False)
+    """
+    if is_symbolic(a):
+        return True
+    if isinstance(a, (list, tuple)) or (isinstance(a, np.ndarray) and a.dtype == object):
+        try:
+            flat = np.ravel(np.asarray(a, dtype=object))
+        except ValueError:  # ragged nesting: not ours to judge here
+            return False
+        return is_symbolic(*flat)
+    return False
+
+
+def numeric_or_symbolic(xs, numeric, symbolic):
+    """``symbolic()`` when any of xs is symbolic (:func:`is_exact`), else ``numeric()``.
+
+    For the few methods whose float version needs guards, kernels or a case split (``np.where``) that has no
+    exact counterpart, while the symbolic version is the plain formula.
+
+    >>> import sympy as sp
+    >>> numeric_or_symbolic([sp.Symbol('x')], numeric=lambda: "floats", symbolic=lambda: "exact")
+    'exact'
+    """
+    return symbolic() if is_exact(*xs) else numeric()
+
+
+def _exact_args(args):
+    """The arguments for a sympy call: 0-d object arrays (an entry of a symbolic batch) unwrapped."""
+    return [a.item() if isinstance(a, np.ndarray) and a.ndim == 0 else a for a in args]
+
+
 def _fn(np_name, sp_name=None):
     sp_name = sp_name or np_name
     np_f = getattr(np, np_name)
 
     def f(*args):
-        if is_symbolic(*args):
+        if is_exact(*args):
             import sympy
-            return getattr(sympy, sp_name)(*args)
+            return getattr(sympy, sp_name)(*_exact_args(args))
         out = np_f(*args)
         # keep Python floats as floats, not numpy 0-d scalars, for readable reprs
         return float(out) if isinstance(out, np.floating) else out
@@ -70,7 +119,67 @@ def one(*xs):
     >>> one(2.0), one()
     (1.0, 1.0)
     """
-    return 1 if is_symbolic(*xs) else 1.0
+    return 1 if is_exact(*xs) else 1.0
+
+
+def zero(*xs):
+    """The number 0 in the arithmetic of the arguments: the integer 0 when one is symbolic (exact), else 0.0.
+
+    >>> zero(np.ones(2))
+    0.0
+    """
+    return 0 if is_exact(*xs) else 0.0
+
+
+def as_float(x):
+    """x as floats (a list or an int array becomes a float array); symbolic values are left as they are.
+
+    >>> as_float([1, 2]), as_float(np.array([1, 2], dtype=object))
+    (array([1., 2.]), array([1, 2], dtype=object))
+    """
+    return x if is_exact(x) or holds_symbols(x) else np.asarray(x, dtype=float)
+
+
+def matrix(rows):
+    """The array (..., n, m) of a nested list of entries: floats and batches broadcast together, or an object
+    array of exact entries when one is symbolic (constants such as 0 and 1 stay integers there).
+
+    >>> matrix([[1.0, np.array([2.0, 3.0])], [0, 1]]).shape
+    (2, 2, 2)
+    """
+    entries = [e for row in rows for e in row]
+    if is_exact(*entries):
+        return np.array([_exact_args(row) for row in rows], dtype=object)
+    entries = np.broadcast_arrays(*[np.asarray(e, dtype=float) for e in entries])
+    return np.stack(entries, axis=-1).reshape(entries[0].shape + (len(rows), len(rows[0])))
+
+
+def unit_or(v, n, fallback, tiny=1e-12):
+    """Vectors v (..., k) divided by their lengths n (...), with ``fallback`` (k,) where n < tiny (the direction
+    of a zero vector is a convention); symbolic vectors are just divided.
+
+    >>> unit_or(np.array([[0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]), np.array([2.0, 0.0]), [1.0, 0.0, 0.0])
+    array([[0., 1., 0.],
+           [1., 0., 0.]])
+    """
+    if is_exact(v, n):
+        return v / n
+    small = np.asarray(n) < tiny
+    return np.where(small[..., None], fallback, v / np.where(small, 1.0, n)[..., None])
+
+
+def atan2_over(y, x, small=1e-12):
+    """atan2(y, x)/y for y ≥ 0, continuous at y → 0 (where it tends to 1/x for x > 0): the factor of the
+    vector part in a quaternion logarithm. ``sympy.atan2(y, x)/y`` for a symbol.
+
+    >>> atan2_over(0.0, 2.0), round(atan2_over(1.0, 1.0), 12)
+    (0.5, 0.785398163397)
+    """
+    if is_exact(y, x):
+        return atan2(y, x) / y
+    tiny = np.asarray(y) < small
+    out = np.where(tiny, 1 / np.where(tiny, x, 1.0), np.arctan2(y, x) / np.where(tiny, 1.0, y))
+    return to_scalar_or_array(out)
 
 
 def half(*xs):
@@ -79,7 +188,7 @@ def half(*xs):
     >>> half(3.0)
     0.5
     """
-    if is_symbolic(*xs):
+    if is_exact(*xs):
         import sympy
         return sympy.Rational(1, 2)
     return 0.5
@@ -92,6 +201,16 @@ def any_zero(x) -> bool:
     (True, False)
     """
     return is_numeric(x) and bool(np.any(np.asarray(x) == 0))
+
+
+def any_where(predicate, *xs) -> bool:
+    """Whether ``predicate(*xs)`` (an elementwise test of numeric arrays) holds somewhere; never for symbols,
+    which have no value yet.
+
+    >>> any_where(lambda a, b: (a == 0) & (b < 0), np.array([0.0, 1.0]), np.array([1.0, -1.0]))
+    False
+    """
+    return not is_exact(*xs) and bool(np.any(predicate(*map(np.asarray, xs))))
 
 
 def any_below(x, eps) -> bool:
@@ -110,7 +229,7 @@ def hemisphere_sign(x):
     >>> hemisphere_sign(-0.5), hemisphere_sign(np.array([1.0, -2.0]))
     (-1.0, array([ 1., -1.]))
     """
-    if is_symbolic(x):
+    if is_exact(x):
         return 1
     s = np.where(np.asarray(x) < 0, -1.0, 1.0)
     return s.item() if s.ndim == 0 else s
@@ -122,7 +241,7 @@ def sin_over(x, small=1e-8):
     >>> sin_over(0.0), round(sin_over(np.pi / 2), 9)
     (1.0, 0.636619772)
     """
-    if is_symbolic(x):
+    if is_exact(x):
         return sin(x) / x
     x = np.asarray(x, dtype=float)
     tiny = np.abs(x) < small
@@ -136,9 +255,9 @@ def hypot(*xs):
     >>> hypot(3.0, 4.0)
     5.0
     """
-    if is_symbolic(*xs):
+    if is_exact(*xs):
         import sympy
-        return sympy.sqrt(sum(x * x for x in xs))
+        return sympy.sqrt(sum(x * x for x in _exact_args(xs)))
     if len(xs) == 2:
         out = np.hypot(*xs)
     else:
@@ -152,9 +271,9 @@ def abs_(x):
     >>> abs_(-2.0)
     2.0
     """
-    if is_symbolic(x):
+    if is_exact(x):
         import sympy
-        return sympy.Abs(x)
+        return sympy.Abs(*_exact_args([x]))
     out = np.abs(x)
     return float(out) if isinstance(out, np.floating) else out
 

@@ -8,12 +8,13 @@ element; everything else lives here, once.
 """
 from __future__ import annotations
 
+import numbers
 import operator
 
 import numpy as np
 
 from . import _backend as B
-from ._validate import UNIT_ATOL, as_components, check_broadcast, check_component, check_unit_norm2
+from ._validate import UNIT_ATOL, as_components, check_broadcast, check_component, check_unit_norm2, numeric_only
 
 
 class NumberType:
@@ -80,10 +81,8 @@ class NumberType:
         arr = np.stack(np.broadcast_arrays(*map(np.asarray, self._components())), axis=-1)
         if dtype is None:
             return arr
-        if arr.dtype == object and B.is_symbolic(*arr.ravel()):
-            raise TypeError(f"{type(self).__name__}.to_array: expected numeric components to convert to "
-                            f"{np.dtype(dtype)}, got symbolic ones")
-        return arr.astype(dtype)
+        return numeric_only(arr, f"{type(self).__name__}.to_array",
+                            f"numeric components to convert to {np.dtype(dtype)}").astype(dtype)
 
     # -- batch constructors ----------------------------------------------------------------------------------
     @classmethod
@@ -137,10 +136,7 @@ class NumberType:
                 raise TypeError(f"{what}: expected {cls.__name__} values, got {type(x).__name__}")
             if len(x.shape) > 1:
                 raise ValueError(f"{what}: expected single values or 1-D batches, got shape {x.shape}")
-        arrays = [np.atleast_2d(x.to_array()) for x in items]
-        if any(a.dtype == object for a in arrays):
-            return cls.from_array(np.concatenate([a.astype(object) for a in arrays]))
-        return cls.from_array(np.concatenate(arrays).astype(float))
+        return cls.from_array(B.as_float(np.concatenate([np.atleast_2d(x.to_array()) for x in items])))
 
     # -- vector space ----------------------------------------------------------------------------------------
     @classmethod
@@ -202,9 +198,20 @@ class NumberType:
             return other * self.inverse()
         return NotImplemented
 
+    def _power(self, t, real_power):
+        """self ** t for the unit types with a screw power: square-and-multiply for an integer t ≥ 0 of a
+        symbolic element (exact), ``real_power(t)`` otherwise (for numbers it renormalises and takes the
+        shorter turn)."""
+        if not B.is_scalar(t):
+            return NotImplemented
+        if isinstance(t, numbers.Integral) and t >= 0:
+            return B.numeric_or_symbolic(self._components(), numeric=lambda: real_power(t),
+                                         symbolic=lambda: self._power_by_squaring(int(t)))
+        return real_power(t)
+
     def _power_by_squaring(self, k: int):
         """self ** k for an integer k ≥ 0 by square-and-multiply (exact for symbols, valid everywhere)."""
-        one = 1 if B.is_symbolic(*self._components()) else 1.0
+        one = B.one(*self._components())
         out = self._from_components([one * c for c in self._IDENTITY])
         base = self
         while k:

@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._backend import is_symbolic
+from . import _backend as B
 
 
 def _fmt(c):
-    if is_symbolic(c):
+    if B.is_symbolic(c):  # printing: sympy writes its own LaTeX
         import sympy
         return sympy.latex(c)
     if isinstance(c, np.ndarray) and c.ndim > 0:
@@ -30,7 +30,7 @@ def latex_terms(terms):
             s = ""
         elif unit and s == "-1":
             s = "-"
-        if is_symbolic(c) and unit:
+        if B.is_symbolic(c) and unit:  # printing: a sympy sum times a unit needs parentheses
             import sympy
             if isinstance(c, sympy.Add):
                 s = r"\left(" + s + r"\right)"

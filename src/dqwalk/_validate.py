@@ -9,7 +9,7 @@ import numbers
 
 import numpy as np
 
-from ._backend import is_symbolic
+from . import _backend as B
 
 #: Tolerance on ``| |q|² − 1 |`` for functions that require a unit quaternion / dual quaternion / dual complex.
 UNIT_ATOL = 1e-6
@@ -31,7 +31,7 @@ def check_component(x, name="component"):
         return x
     if isinstance(x, (complex, np.complexfloating)):
         raise TypeError(f"{name}: expected a real number, got the complex number {x!r}")
-    if isinstance(x, (numbers.Real, np.ndarray, np.generic)) or is_symbolic(x):
+    if B.is_scalar(x):
         return x
     raise TypeError(f"{name}: expected a float, a numpy array or a sympy expression, got {type(x).__name__}")
 
@@ -57,13 +57,11 @@ def numeric_array(a, what):
     and complex numbers raise ``TypeError`` naming ``what``."""
     if a is None:
         raise TypeError(f"{what}: expected a real number or an array of real numbers, got None")
-    if is_symbolic(a):
+    if B.holds_symbols(a):  # validation: symbols are not validated
         return None
     arr = np.asarray(a)
-    if arr.dtype == object:
+    if arr.dtype == object:  # validation: an object array of plain numbers becomes floats, anything else is refused
         flat = arr.ravel()
-        if any(is_symbolic(v) for v in flat):
-            return None
         if not all(isinstance(v, (numbers.Real, np.generic)) and not isinstance(v, (complex, np.complexfloating))
                    for v in flat):
             bad = next(v for v in flat if not isinstance(v, (numbers.Real, np.generic)) or
@@ -72,6 +70,21 @@ def numeric_array(a, what):
         arr = arr.astype(float)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"{what}: expected real numbers, got an array of dtype {arr.dtype}")
+    return arr
+
+
+def numeric_arrays(xs, what):
+    """The values xs as float arrays, or None when one holds a sympy expression (not validated)."""
+    arrs = [numeric_array(x, what) for x in xs]
+    return None if any(a is None for a in arrs) else [a.astype(float, copy=False) for a in arrs]
+
+
+def numeric_only(a, what, expected="numeric components"):
+    """``a`` as a numeric array (see :func:`numeric_array`), or a ``TypeError`` naming ``what`` when it holds
+    symbols: for the functions that have no exact version."""
+    arr = numeric_array(a, what)
+    if arr is None:
+        raise TypeError(f"{what}: expected {expected}, got symbolic ones")
     return arr
 
 
@@ -100,24 +113,19 @@ def as_components(a, n, what):
     The components are copies (each contiguous), so a later edit of the caller's buffer cannot change a
     frozen value.
     """
-    if isinstance(a, (list, tuple)) and any(is_symbolic(v) for v in np.ravel(np.asarray(a, dtype=object))):
+    exact = B.holds_symbols(a)  # symbols are kept exact and not validated
+    if exact:
         arr = np.asarray(a, dtype=object)
     else:
         arr = np.asarray(a)
-        if arr.dtype.kind in "biu":
-            arr = arr.astype(float)
-        elif arr.dtype == object:
-            num = numeric_array(arr, what)
-            arr = arr if num is None else num
-        elif arr.dtype.kind != "f":
+        if arr.dtype.kind not in "biufO":
             raise TypeError(f"{what}: expected an array of real numbers, got dtype {arr.dtype}")
+        arr = numeric_array(arr, what).astype(float, copy=False)
     if arr.ndim == 0 or arr.shape[-1] != n:
         raise ValueError(f"{what}: expected an array of shape (..., {n}), got shape {arr.shape}")
-    if arr.dtype != object:
+    if not exact:
         check_finite([arr], what)
     if arr.ndim == 1:
-        if arr.dtype == object:
-            return [c for c in arr.tolist()]
         return arr.tolist()
     return list(np.moveaxis(arr, -1, 0).copy())
 
@@ -152,16 +160,17 @@ def as_vectors(v, n, what, finite=True):
             arr = arr.astype(float)
     if arr.ndim == 0 or arr.shape[-1] != n:
         raise ValueError(f"{what}: expected an array of shape (..., {n}), got shape {arr.shape}")
-    if finite and arr.dtype != object and not all_finite(arr):
+    if finite and arr.dtype != object and not all_finite(arr):  # validation: symbols have no value to test
         raise ValueError(f"{what}: expected finite components, got NaN or infinity")
     return arr
 
 
 def check_unit_norm2(norm2, what, atol=UNIT_ATOL):
     """Raise ``ValueError`` unless every |q|² is within ``atol`` of 1 (skipped for symbols)."""
-    if is_symbolic(norm2):
+    n2 = numeric_array(norm2, what)
+    if n2 is None:
         return
-    n2 = np.asarray(norm2, dtype=float)
+    n2 = n2.astype(float)
     if not np.all(np.isfinite(n2)):
         raise ValueError(f"{what}: expected finite components, got NaN or infinity")
     bad = np.abs(n2 - 1.0) > atol
@@ -188,7 +197,9 @@ def check_matrix(m, n, what):
 
 
 def check_rotation(r, what, atol=MATRIX_ATOL):
-    """Raise ``ValueError`` unless r (..., k, k) is orthogonal with determinant +1."""
+    """Raise ``ValueError`` unless r (..., k, k) is orthogonal with determinant +1 (skipped for symbols)."""
+    if B.is_exact(r):  # validation: symbols are not checked
+        return
     k = r.shape[-1]
     with np.errstate(all="ignore"):  # subnormal or huge entries: the test below rejects them, without a warning
         err = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(k)).max(axis=(-1, -2))
@@ -199,14 +210,28 @@ def check_rotation(r, what, atol=MATRIX_ATOL):
                          f"{float(np.ravel(det)[np.argmax(np.ravel(np.abs(det - 1)))]):.6g}")
 
 
+def check_homogeneous(m, what):
+    """Raise ``ValueError`` unless the homogeneous matrices m (..., k, k) are rigid: the rotation block
+    orthogonal with determinant +1 and the last row (0, …, 0, 1) (skipped for symbols)."""
+    k = m.shape[-1]
+    check_rotation(m[..., :k - 1, :k - 1], what)
+    if B.any_where(lambda last: np.abs(last - np.eye(k)[-1]) > 1e-9, m[..., k - 1, :]):
+        raise ValueError(f"{what}: expected a homogeneous matrix with last row ({'0, ' * (k - 1)}1), got "
+                         + np.array2string(m.reshape(-1, k, k)[0, k - 1]))
+
+
+def check_unit_length(v, what, atol=1e-6):
+    """Raise ``ValueError`` unless every vector of v (..., k) has length 1 within atol (skipped for symbols)."""
+    if B.any_where(lambda v: np.abs(np.linalg.norm(v, axis=-1) - 1) > atol, v):
+        n = np.linalg.norm(v, axis=-1)
+        raise ValueError(f"{what}: expected a unit direction, got length {float(np.ravel(n)[0]):.6g}")
+
+
 def check_weights(weights, n, what):
     """Non-negative finite weights (n,) with a positive sum, divided by it (None: n equal weights)."""
     if weights is None:
         return np.full(n, 1.0 / n)
-    w = numeric_array(weights, what)
-    if w is None:
-        raise TypeError(f"{what}: expected numeric weights, got symbolic ones")
-    w = w.astype(float)
+    w = numeric_only(weights, what, "numeric weights").astype(float)
     if w.shape != (n,):
         raise ValueError(f"{what}: expected {n} weights, got shape {w.shape}")
     check_finite([w], what)

@@ -245,9 +245,9 @@ def gradient(f: Callable, xs: Sequence):
     xs = list(xs)
     if not xs:
         raise ValueError("gradient: expected at least one input, got none")
-    symbolic = B.is_symbolic(*xs)
     grads = []
     for i in range(len(xs)):
         seeded = [Dual(x, B.one(x) if j == i else 0) for j, x in enumerate(xs)]
         grads.append(_epsilon_part(f(*seeded), "gradient"))
-    return grads if symbolic else np.asarray(np.broadcast_arrays(*[np.asarray(g, dtype=float) for g in grads]))
+    return B.numeric_or_symbolic(xs, symbolic=lambda: grads,
+                                 numeric=lambda: np.asarray(np.broadcast_arrays(*[np.asarray(g, dtype=float) for g in grads])))

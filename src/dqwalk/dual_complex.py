@@ -10,7 +10,6 @@ conjugate q* = p̄₀ + p₁ε: the result is a rotation by 2·arg p₀ followed
 """
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,12 +17,9 @@ import numpy as np
 
 from . import _backend as B
 from ._base import UnitNumberType
-from ._validate import (RENORMALISE_ATOL, as_vectors, check_finite, check_matrix, check_rotation)
+from ._validate import RENORMALISE_ATOL, as_vectors, check_finite, check_homogeneous, check_matrix
 
 __all__ = ["DualComplex", "sclerp2d"]
-
-
-_is_scalar = B.is_scalar
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
@@ -76,8 +72,7 @@ class DualComplex(UnitNumberType):
         x, y = p[..., 0], p[..., 1]
         if p.ndim == 1:
             x, y = B.to_scalar_or_array(x), B.to_scalar_or_array(y)
-        one = 1 if p.dtype == object else 1.0
-        return cls(one + 0 * x, 0 * x, x, y)
+        return cls(B.one(p) + 0 * x, 0 * x, x, y)
 
     @classmethod
     def from_rotation_translation(cls, angle, t=(0.0, 0.0)) -> "DualComplex":
@@ -118,13 +113,8 @@ class DualComplex(UnitNumberType):
         True
         """
         arr = check_matrix(m, 3, "DualComplex.from_matrix")
-        if arr.dtype == object:
-            angle = B.atan2(arr[1, 0], arr[0, 0])
-            return cls.from_rotation_translation(angle, [arr[0, 2], arr[1, 2]])
-        check_rotation(arr[..., :2, :2], "DualComplex.from_matrix")
-        if np.any(np.abs(arr[..., 2, :] - [0.0, 0.0, 1.0]) > 1e-9):
-            raise ValueError("DualComplex.from_matrix: expected a homogeneous matrix with last row (0, 0, 1)")
-        angle = np.arctan2(arr[..., 1, 0], arr[..., 0, 0])
+        check_homogeneous(arr, "DualComplex.from_matrix")
+        angle = B.atan2(arr[..., 1, 0], arr[..., 0, 0])
         return cls.from_rotation_translation(B.to_scalar_or_array(angle), arr[..., :2, 2])
 
     # -- algebra -----------------------------------------------------------------------------------------------
@@ -223,16 +213,7 @@ class DualComplex(UnitNumberType):
         self.check_unit(what="DualComplex.to_matrix")
         c, s = self._cos_sin()
         t = self.translation()
-        tx, ty = t[..., 0], t[..., 1]
-        if B.is_symbolic(*self._components()):
-            tx, ty = B.to_scalar_or_array(tx), B.to_scalar_or_array(ty)   # 0-d object arrays → expressions
-            return np.array([[c, -s, tx], [s, c, ty], [0, 0, 1]], dtype=object)
-        c, s, tx, ty = np.broadcast_arrays(*map(lambda e: np.asarray(e, dtype=float), (c, s, tx, ty)))
-        m = np.zeros(c.shape + (3, 3))
-        m[..., 0, 0], m[..., 0, 1], m[..., 0, 2] = c, -s, tx
-        m[..., 1, 0], m[..., 1, 1], m[..., 1, 2] = s, c, ty
-        m[..., 2, 2] = 1.0
-        return m
+        return B.matrix([[c, -s, t[..., 0]], [s, c, t[..., 1]], [0, 0, 1]])
 
     def sandwich(self, v: "DualComplex") -> "DualComplex":
         """q ♢ v = q v q*, the action of this element on a point v = 1 + (x + iy) ε.
@@ -251,9 +232,16 @@ class DualComplex(UnitNumberType):
         """
         p = as_vectors(points, 2, "DualComplex.apply(points)")
         self.check_unit(what="DualComplex.apply")
-        if B.is_symbolic(*self._components()) or p.dtype == object:
-            out = self.sandwich(DualComplex.point(p))
-            return np.stack(np.broadcast_arrays(np.asarray(out.a2), np.asarray(out.a3)), -1)
+        return B.numeric_or_symbolic([*self._components(), p], numeric=lambda: self._apply_floats(p),
+                                     symbolic=lambda: self._apply_exact(p))
+
+    def _apply_exact(self, p) -> np.ndarray:
+        """The sandwich q (1 + p ε) q*, the definition (for symbols)."""
+        out = self.sandwich(DualComplex.point(p))
+        return np.stack(np.broadcast_arrays(np.asarray(out.a2), np.asarray(out.a3)), -1)
+
+    def _apply_floats(self, p) -> np.ndarray:
+        """R p + t for float points."""
         c, s = self._cos_sin()
         t = self.translation()
         px, py = p[..., 0], p[..., 1]
@@ -270,10 +258,10 @@ class DualComplex(UnitNumberType):
         >>> (q ** 0.5 * q ** 0.5).isclose(q, up_to_sign=True)
         True
         """
-        if isinstance(t, numbers.Integral) and t >= 0 and B.is_symbolic(*self._components()):
-            return self._power_by_squaring(int(t))
-        if not _is_scalar(t):
-            return NotImplemented
+        return self._power(t, self._rotation_power)
+
+    def _rotation_power(self, t) -> "DualComplex":
+        """qᵗ about the rotation centre of q (t may be a batch)."""
         self.check_unit(RENORMALISE_ATOL, "DualComplex.__pow__")
         check_finite([t], "DualComplex.__pow__(t)")
         q = self.normalized()

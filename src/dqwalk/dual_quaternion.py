@@ -11,7 +11,6 @@ Q* = q₀* + ε q₁*. ``a * b`` applies b first, then a.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -20,15 +19,12 @@ import numpy as np
 from . import _backend as B
 from . import _kernels as K
 from ._base import NumberType, unit_quaternion_rows
-from ._validate import (RENORMALISE_ATOL, UNIT_ATOL, as_vectors, check_broadcast, check_finite, check_matrix,
-                        check_rotation, check_weights)
+from ._validate import (RENORMALISE_ATOL, UNIT_ATOL, as_vectors, check_broadcast, check_finite, check_homogeneous,
+                        check_matrix, check_unit_length, check_weights, numeric_arrays)
 from .dual import Dual
 from .quaternion import Quaternion
 
 __all__ = ["DualQuaternion", "Screw", "sclerp"]
-
-
-_is_scalar = B.is_scalar
 
 
 class Screw(NamedTuple):
@@ -156,11 +152,7 @@ class DualQuaternion(NumberType):
         array([1., 2., 3.])
         """
         arr = check_matrix(m, 4, "DualQuaternion.from_matrix")
-        if arr.dtype != object:
-            check_rotation(arr[..., :3, :3], "DualQuaternion.from_matrix")
-            if np.any(np.abs(arr[..., 3, :] - [0.0, 0.0, 0.0, 1.0]) > 1e-9):
-                raise ValueError("DualQuaternion.from_matrix: expected a homogeneous matrix with last row "
-                                 "(0, 0, 0, 1), got " + np.array2string(arr.reshape(-1, 4, 4)[0, 3]))
+        check_homogeneous(arr, "DualQuaternion.from_matrix")
         r = Quaternion.from_matrix(arr[..., :3, :3])
         return cls.from_rotation_translation(r, arr[..., :3, 3])
 
@@ -176,10 +168,7 @@ class DualQuaternion(NumberType):
         array([2., 0., 2.])
         """
         l = as_vectors(direction, 3, "from_screw(direction)")
-        if l.dtype != object:
-            n = np.linalg.norm(l, axis=-1)
-            if np.any(np.abs(n - 1) > 1e-6):
-                raise ValueError(f"from_screw: expected a unit direction, got length {float(np.ravel(n)[0]):.6g}")
+        check_unit_length(l, "from_screw")
         check_finite([angle, displacement], "from_screw(angle, displacement)")
         if point is not None and moment is not None:
             raise TypeError("from_screw: give either point or moment, not both")
@@ -294,9 +283,11 @@ class DualQuaternion(NumberType):
         ...
         ValueError: DualQuaternion: expected a unit dual quaternion (|q0|² = 1 and <q0, q1> = 0 within 1e-06), got |q0| = 1 and <q0, q1> = 0.5; call .normalized() first
         """
-        if B.is_symbolic(*self._components()):
+        r, q1 = self.real, self.dual
+        parts = numeric_arrays([r.norm_squared(), r.dot(q1), q1.norm_squared()], what)
+        if parts is None:  # symbols are not validated
             return self
-        n2, d, dn2 = self._unit_parts()
+        n2, d, dn2 = parts
         check_finite([n2, d, dn2], what)
         bad = K.dq_unit_error(n2, d, dn2, atol)
         if np.any(bad):
@@ -378,15 +369,7 @@ class DualQuaternion(NumberType):
         self.check_unit(what="DualQuaternion.to_matrix")
         R = self.real.to_matrix()
         t = self.translation()
-        if R.dtype == object:
-            M = np.zeros((4, 4), dtype=object)
-            M[:3, :3], M[:3, 3], M[3, 3] = R, t, 1
-            return M
-        M = np.zeros(np.broadcast_shapes(R.shape[:-2], t.shape[:-1]) + (4, 4))
-        M[..., :3, :3] = R
-        M[..., :3, 3] = t
-        M[..., 3, 3] = 1.0
-        return M
+        return B.matrix([[R[..., i, 0], R[..., i, 1], R[..., i, 2], t[..., i]] for i in range(3)] + [[0, 0, 0, 1]])
 
     def sandwich(self, p: "DualQuaternion") -> "DualQuaternion":
         """Q P Q̄ with the combined conjugate — the action on a point P = 1 + (xi + yj + zk) ε.
@@ -416,11 +399,17 @@ class DualQuaternion(NumberType):
         array([1., 0., 1.])
         """
         p = as_vectors(points, 3, "DualQuaternion.apply(points)", finite=False)
+        return B.numeric_or_symbolic([*self._components(), p], numeric=lambda: self._apply_floats(p),
+                                     symbolic=lambda: self._apply_exact(p))
+
+    def _apply_exact(self, p) -> np.ndarray:
+        """The sandwich Q (1 + p ε) Q̄, the definition (for symbols)."""
+        self.check_unit(what="DualQuaternion.apply")
+        return self.sandwich(DualQuaternion.point(p)).dual.vector
+
+    def _apply_floats(self, p) -> np.ndarray:
+        """R p + t with the 3×3 matrix for one Q, the row kernel for a batch (both check their result)."""
         check = lambda: self.check_unit(what="DualQuaternion.apply")  # noqa: E731
-        if B.is_symbolic(*self._components()) or p.dtype == object:
-            check()
-            out = self.sandwich(DualQuaternion.point(p))
-            return out.dual.vector
         if all(np.ndim(c) == 0 for c in self._components()):
             check()
             return K.rotate_by_matrix(self.real.to_matrix(), p, "DualQuaternion.apply(points)") + self.translation()
@@ -438,16 +427,22 @@ class DualQuaternion(NumberType):
         (array([0., 0., 1.]), array([2., 0., 0.]), 1.0, 0.5)
         """
         self.check_unit(what="DualQuaternion.to_screw")
+        return B.numeric_or_symbolic(self._components(), numeric=self._screw_floats, symbolic=self._screw_exact)
+
+    def _screw_exact(self) -> Screw:
+        """The screw of a Q with a rotation (sin θ/2 ≠ 0), in closed form (for symbols)."""
         Q = self
-        if B.is_symbolic(*self._components()):
-            vn = B.hypot(Q.real.x, Q.real.y, Q.real.z)
-            angle = 2 * B.atan2(vn, Q.real.w)
-            l = [Q.real.x / vn, Q.real.y / vn, Q.real.z / vn]
-            d = -2 * Q.dual.w / vn
-            c = Q.real.w
-            m = [(qd - li * d / 2 * c) / vn for qd, li in zip((Q.dual.x, Q.dual.y, Q.dual.z), l)]
-            return Screw(np.array(l, dtype=object), np.array(m, dtype=object), angle, d)
-        Q = Q * B.hemisphere_sign(Q.real.w)
+        vn = B.hypot(Q.real.x, Q.real.y, Q.real.z)
+        angle = 2 * B.atan2(vn, Q.real.w)
+        l = [Q.real.x / vn, Q.real.y / vn, Q.real.z / vn]
+        d = -2 * Q.dual.w / vn
+        c = Q.real.w
+        m = [(qd - li * d / 2 * c) / vn for qd, li in zip((Q.dual.x, Q.dual.y, Q.dual.z), l)]
+        return Screw(np.array(l, dtype=object), np.array(m, dtype=object), angle, d)
+
+    def _screw_floats(self) -> Screw:
+        """The screw of float Q (batches), with the pure translation and the identity as their own cases."""
+        Q = self * B.hemisphere_sign(self.real.w)
         w0, v0 = np.asarray(Q.real.w, dtype=float), Q.real.vector.astype(float)
         w1, v1 = np.asarray(Q.dual.w, dtype=float), Q.dual.vector.astype(float)
         s = np.linalg.norm(v0, axis=-1)                       # sin(θ/2)
@@ -475,16 +470,12 @@ class DualQuaternion(NumberType):
         True
         """
         l, m, angle, d = self.to_screw()
-        if B.is_symbolic(angle):
-            half = [angle / 2 * li for li in l]
-            dual = [(angle * mi + d * li) / 2 for mi, li in zip(m, l)]
-            return DualQuaternion(Quaternion(0, *half), Quaternion(0, *dual))
         angle, d = np.asarray(angle), np.asarray(d)
-        rv = l * (angle / 2)[..., None]
+        rv = l * angle[..., None] / 2
         dv = (m * angle[..., None] + l * d[..., None]) / 2
-        zero = np.zeros(angle.shape)
-        return DualQuaternion(Quaternion(B.to_scalar_or_array(zero), *(B.to_scalar_or_array(rv[..., i]) for i in range(3))),
-                              Quaternion(B.to_scalar_or_array(zero), *(B.to_scalar_or_array(dv[..., i]) for i in range(3))))
+        zero = B.to_scalar_or_array(0 * angle)
+        return DualQuaternion(Quaternion(zero, *(B.to_scalar_or_array(rv[..., i]) for i in range(3))),
+                              Quaternion(zero, *(B.to_scalar_or_array(dv[..., i]) for i in range(3))))
 
     def exp(self) -> "DualQuaternion":
         """exp of a pure dual quaternion a + ε b (a, b vectors): the unit DQ cos θ̂/2 + ŝ sin θ̂/2 with
@@ -493,14 +484,20 @@ class DualQuaternion(NumberType):
         >>> DualQuaternion(Quaternion(0.0, 0.0, 0.0, 0.0), Quaternion(0.0, 0.5, 0.0, 0.0)).exp().translation()
         array([1., 0., 0.])
         """
-        if B.is_symbolic(*self._components()):
-            a = (self.real.x, self.real.y, self.real.z)
-            b = (self.dual.x, self.dual.y, self.dual.z)
-            h = B.hypot(*a)
-            l = [ai / h for ai in a]
-            hd = sum(ai * bi for ai, bi in zip(a, b)) / h
-            m = [(bi - hd * li) / h for bi, li in zip(b, l)]
-            return DualQuaternion.from_screw(np.array(l, dtype=object), 2 * h, 2 * hd, moment=np.array(m, dtype=object))
+        return B.numeric_or_symbolic(self._components(), numeric=self._exp_floats, symbolic=self._exp_exact)
+
+    def _exp_exact(self) -> "DualQuaternion":
+        """exp of a pure Q with a rotation part (a ≠ 0), in closed form (for symbols)."""
+        a = (self.real.x, self.real.y, self.real.z)
+        b = (self.dual.x, self.dual.y, self.dual.z)
+        h = B.hypot(*a)
+        l = [ai / h for ai in a]
+        hd = sum(ai * bi for ai, bi in zip(a, b)) / h
+        m = [(bi - hd * li) / h for bi, li in zip(b, l)]
+        return DualQuaternion.from_screw(np.array(l, dtype=object), 2 * h, 2 * hd, moment=np.array(m, dtype=object))
+
+    def _exp_floats(self) -> "DualQuaternion":
+        """exp of float pure Q (batches), with exp(ε b) = 1 + ε b where a = 0."""
         if np.any(np.abs(np.asarray(self.real.w)) > 1e-9) or np.any(np.abs(np.asarray(self.dual.w)) > 1e-9):
             raise ValueError("DualQuaternion.exp: expected a pure dual quaternion (zero scalar parts), "
                              "as returned by log()")
@@ -529,19 +526,17 @@ class DualQuaternion(NumberType):
         >>> (Q ** 0.5 * Q ** 0.5).isclose(Q)
         True
         """
-        if isinstance(t, numbers.Integral) and t >= 0 and B.is_symbolic(*self._components()):
-            return self._power_by_squaring(int(t))
-        if not _is_scalar(t):
-            return NotImplemented
+        return self._power(t, self._screw_power)
+
+    def _screw_power(self, t) -> "DualQuaternion":
+        """Qᵗ with the screw of Q: t times its angle and its displacement (t may be a batch)."""
         check_finite([t], "DualQuaternion.__pow__(t)")
         l, m, angle, d = self.check_unit(RENORMALISE_ATOL, "DualQuaternion.__pow__").normalized().to_screw()
-        if B.is_symbolic(angle, t):
-            return DualQuaternion.from_screw(l, t * angle, t * d, moment=m)
-        ta = np.asarray(t, dtype=float)
-        return DualQuaternion.from_screw(l[..., :] if np.ndim(ta) == 0 else _expand(l, ta),
-                                         B.to_scalar_or_array(ta * np.asarray(angle)),
-                                         B.to_scalar_or_array(ta * np.asarray(d)),
-                                         moment=m if np.ndim(ta) == 0 else _expand(m, ta))
+        t = B.as_float(t)
+        if np.ndim(t):
+            l, m = _expand(l, t), _expand(m, t)
+        return DualQuaternion.from_screw(l, B.to_scalar_or_array(t * np.asarray(angle)),
+                                         B.to_scalar_or_array(t * np.asarray(d)), moment=m)
 
     def mean(self, weights=None) -> "DualQuaternion":
         """The weighted blend of a batch (n,) of unit dual quaternions (DLB, Kavan et al.): Σ sₖ wₖ Qₖ / |·|,
@@ -609,11 +604,15 @@ def sclerp(a: DualQuaternion, b: DualQuaternion, t) -> DualQuaternion:
     """
     if not isinstance(a, DualQuaternion) or not isinstance(b, DualQuaternion):
         raise TypeError(f"sclerp: expected two DualQuaternions, got {type(a).__name__} and {type(b).__name__}")
-    comps = (*a._components(), *b._components())
-    if B.is_numeric(*comps):
-        check_broadcast([np.empty(a.shape), np.empty(b.shape)], "sclerp(a, b)", "poses")
-    if B.is_numeric(t, *comps) and all(np.ndim(c) == 0 for c in comps):
-        return _sclerp_single(a, b, t)
+    check_broadcast([np.empty(a.shape), np.empty(b.shape)], "sclerp(a, b)", "poses")
+    if a.shape == b.shape == ():  # two single poses: the closed form with floats
+        return B.numeric_or_symbolic([t, *a._components(), *b._components()],
+                                     numeric=lambda: _sclerp_single(a, b, t), symbolic=lambda: _sclerp_power(a, b, t))
+    return _sclerp_power(a, b, t)
+
+
+def _sclerp_power(a: DualQuaternion, b: DualQuaternion, t) -> DualQuaternion:
+    """a (a* b')ᵗ with b' = ±b in a's hemisphere, for batches and symbols."""
     a = a.check_unit(RENORMALISE_ATOL, "sclerp(a)").normalized()
     b = b.check_unit(RENORMALISE_ATOL, "sclerp(b)").normalized()
     b = b * B.hemisphere_sign(a.real.dot(b.real))

@@ -28,7 +28,7 @@ import numpy as np
 
 from .dual import Dual, cos as _cos, sin as _sin
 from .dual_quaternion import DualQuaternion
-from ._validate import RENORMALISE_ATOL, as_vectors, check_finite, numeric_array
+from ._validate import RENORMALISE_ATOL, as_vectors, check_finite, numeric_array, numeric_only
 
 __all__ = ["SerialChain", "planar_arm", "six_joint_arm", "joint_dq", "matrix_from_joint", "pose_error",
            "pose_distance", "ControlResult", "control", "IKResult", "solve_ik", "dq_mul", "PHAM_T_INIT",
@@ -382,9 +382,7 @@ def six_joint_arm(shoulder=0.3, upper=0.45, forearm=0.4, tool=0.1) -> SerialChai
 
 # --- pose error and control ---------------------------------------------------------------------------------------
 def _as_vec8(x, what):
-    a = as_vectors(x.to_array(float) if isinstance(x, DualQuaternion) else x, 8, what)
-    if a.dtype == object:
-        raise TypeError(f"{what}: expected numeric components, got symbolic ones")
+    a = numeric_only(as_vectors(x.to_array(float) if isinstance(x, DualQuaternion) else x, 8, what), what)
     if a.shape != (8,):
         raise ValueError(f"{what}: expected a DualQuaternion or an 8-vector, got shape {a.shape}")
     return a

@@ -74,8 +74,8 @@ class Quaternion(UnitNumberType):
         v = as_vectors(v, 3, "Quaternion.pure")
         x, y, z = (v[..., i] for i in range(3))
         if v.ndim == 1:
-            x, y, z = (B.to_scalar_or_array(c) if v.dtype != object else c[()] for c in (x, y, z))
-        zero = 0 if v.dtype == object else 0.0
+            x, y, z = (B.to_scalar_or_array(c) for c in (x, y, z))
+        zero = B.zero(v)
         return cls(zero * x if v.ndim > 1 else zero, x, y, z)
 
     @classmethod
@@ -116,9 +116,18 @@ class Quaternion(UnitNumberType):
         if arr.ndim >= 2 and arr.shape[-2:] == (4, 4):
             arr = arr[..., :3, :3]
         r = check_matrix(arr, 3, "Quaternion.from_matrix")
-        if r.dtype == object:  # symbolic: the trace branch only
-            w = B.sqrt(1 + r[0, 0] + r[1, 1] + r[2, 2]) / 2
-            return cls(w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w))
+        return B.numeric_or_symbolic([r], numeric=lambda: cls._from_matrix_shepperd(r),
+                                     symbolic=lambda: cls._from_matrix_trace(r))
+
+    @classmethod
+    def _from_matrix_trace(cls, r) -> "Quaternion":
+        """The trace formula w = ½√(1 + tr R), exact for symbols (which have no largest diagonal to pick)."""
+        w = B.sqrt(1 + r[0, 0] + r[1, 1] + r[2, 2]) / 2
+        return cls(w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w))
+
+    @classmethod
+    def _from_matrix_shepperd(cls, r) -> "Quaternion":
+        """Shepperd's method for float matrices (..., 3, 3), checked to be rotations first."""
         check_rotation(r, "Quaternion.from_matrix")
         m00, m01, m02 = r[..., 0, 0], r[..., 0, 1], r[..., 0, 2]
         m10, m11, m12 = r[..., 1, 0], r[..., 1, 1], r[..., 1, 2]
@@ -265,17 +274,12 @@ class Quaternion(UnitNumberType):
         """
         vn = B.hypot(self.x, self.y, self.z)
         n = B.sqrt(self.norm_squared())
-        if B.is_symbolic(vn, n):
-            s = B.atan2(vn, self.w) / vn
-        else:
-            if np.any(np.asarray(n) == 0):
-                raise ValueError("Quaternion.log: expected a non-zero quaternion, got 0")
-            if np.any((np.asarray(vn) == 0) & (np.asarray(self.w) < 0)):
-                raise ValueError("Quaternion.log: a negative real quaternion has no unique logarithm "
-                                 "(every axis is as good); expected a quaternion off the negative real axis")
-            small = np.asarray(vn) < 1e-12
-            s = np.where(small, 1 / np.where(small, self.w, 1.0), np.arctan2(vn, self.w) / np.where(small, 1.0, vn))
-            s = B.to_scalar_or_array(s)
+        if B.any_zero(n):
+            raise ValueError("Quaternion.log: expected a non-zero quaternion, got 0")
+        if B.any_where(lambda vn, w: (vn == 0) & (w < 0), vn, self.w):
+            raise ValueError("Quaternion.log: a negative real quaternion has no unique logarithm "
+                             "(every axis is as good); expected a quaternion off the negative real axis")
+        s = B.atan2_over(vn, self.w)
         return Quaternion(B.log(n), s * self.x, s * self.y, s * self.z)._scalarised()
 
     # -- rotations -------------------------------------------------------------------------------------------
@@ -289,15 +293,11 @@ class Quaternion(UnitNumberType):
         """
         self.check_unit(what="Quaternion.to_matrix")
         w, x, y, z = self.w, self.x, self.y, self.z
-        rows = [
+        return B.matrix([
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
             [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-        if B.is_symbolic(w, x, y, z):
-            return np.array(rows, dtype=object)
-        entries = np.broadcast_arrays(*[np.asarray(e, dtype=float) for row in rows for e in row])
-        return np.stack(entries, axis=-1).reshape(entries[0].shape + (3, 3))
+        ])
 
     def to_axis_angle(self):
         """The axis (..., 3) and angle θ ∈ [0, π] of a unit quaternion (q and −q give the same answer).
@@ -312,13 +312,7 @@ class Quaternion(UnitNumberType):
         q = self * B.hemisphere_sign(self.w)
         vn = B.hypot(q.x, q.y, q.z)
         angle = 2 * B.atan2(vn, q.w)
-        if B.is_symbolic(vn):
-            return np.array([q.x / vn, q.y / vn, q.z / vn], dtype=object), angle
-        small = np.asarray(vn) < 1e-12
-        safe = np.where(small, 1.0, vn)
-        v = q.vector / safe[..., None]
-        v = np.where(small[..., None], np.array([1.0, 0.0, 0.0]), v)
-        return v, B.to_scalar_or_array(angle)
+        return B.unit_or(q.vector, vn, [1.0, 0.0, 0.0]), B.to_scalar_or_array(angle)
 
     def rotate(self, v) -> np.ndarray:
         """Rotate vectors v (..., 3) by this unit quaternion: v' = q v q* (active rotation).
@@ -331,16 +325,21 @@ class Quaternion(UnitNumberType):
         array([0., 0., 1.])
         """
         v = as_vectors(v, 3, "Quaternion.rotate(v)", finite=False)
-        w, x, y, z = self.w, self.x, self.y, self.z
+        return B.numeric_or_symbolic([*self._components(), v], numeric=lambda: self._rotate_floats(v),
+                                     symbolic=lambda: self._rotate_exact(v))
+
+    def _rotate_exact(self, v) -> np.ndarray:
+        """v' = q v q*, the definition (for symbols)."""
+        self.check_unit(what="Quaternion.rotate")
+        return (self * Quaternion.pure(v) * self.conjugate()).vector
+
+    def _rotate_floats(self, v) -> np.ndarray:
+        """The 3×3 matrix for one quaternion, the row kernel for a batch (both check their result)."""
         check = lambda: self.check_unit(what="Quaternion.rotate")  # noqa: E731
-        if B.is_symbolic(w, x, y, z) or v.dtype == object:
-            check()
-            p = self * Quaternion.pure(v) * self.conjugate()
-            return np.stack(np.broadcast_arrays(*map(np.asarray, (p.x, p.y, p.z))), axis=-1)
-        if all(np.ndim(c) == 0 for c in (w, x, y, z)):
+        if all(np.ndim(c) == 0 for c in self._components()):
             check()
             return K.rotate_by_matrix(self.to_matrix(), v, "Quaternion.rotate(v)")
-        return K.rotate_rows((w, x, y, z), None, v, "Quaternion.rotate(v)", check)
+        return K.rotate_rows(self._components(), None, v, "Quaternion.rotate(v)", check)
 
     apply = rotate
 
@@ -392,8 +391,7 @@ def slerp(q0: Quaternion, q1: Quaternion, t) -> Quaternion:
     if not isinstance(q0, Quaternion) or not isinstance(q1, Quaternion):
         raise TypeError(f"slerp: expected two Quaternions, got {type(q0).__name__} and {type(q1).__name__}")
     check_finite([t], "slerp(t)")
-    if B.is_numeric(*q0._components(), *q1._components()):
-        check_broadcast([np.empty(q0.shape), np.empty(q1.shape)], "slerp(q0, q1)", "quaternions")
+    check_broadcast([np.empty(q0.shape), np.empty(q1.shape)], "slerp(q0, q1)", "quaternions")
     q0 = q0.check_unit(RENORMALISE_ATOL, "slerp(q0)").normalized()
     q1 = q1.check_unit(RENORMALISE_ATOL, "slerp(q1)").normalized()
     d = q0.dot(q1)
