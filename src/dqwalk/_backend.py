@@ -2,8 +2,16 @@
 
 Every number type of :mod:`dqwalk` stores its components as plain fields: a Python float, a numpy array (a
 batch; components broadcast against each other) or a sympy expression. The formulas are written once with the
-functions below: they call sympy when any argument is a sympy object and numpy otherwise. sympy is imported only
-when a sympy object is actually seen, so ``import dqwalk`` stays light.
+functions below: they call sympy when any argument is symbolic (a sympy object, or an object array of them:
+:func:`is_exact`) and numpy otherwise. sympy is imported only when a sympy object is actually seen, so
+``import dqwalk`` stays light.
+
+The type questions live here and nowhere else: constants in the right arithmetic (:func:`one`, :func:`zero`,
+:func:`half`), matrices of entries (:func:`matrix`), divisions with a convention at 0 (:func:`unit_or`,
+:func:`sin_over`, :func:`atan2_over`), numeric-only tests (:func:`any_zero`, :func:`any_where`), and, for the few
+methods whose float version needs guards or kernels, the choice between two implementations
+(:func:`numeric_or_symbolic`). Validation of numeric input is :mod:`dqwalk._validate`'s (symbols are not
+validated).
 """
 from __future__ import annotations
 
@@ -12,7 +20,7 @@ import sys
 
 import numpy as np
 
-__all__ = ["is_symbolic", "is_numeric", "is_exact", "holds_symbols", "numeric_or_symbolic", "is_scalar", "sqrt",
+__all__ = ["is_symbolic", "is_exact", "holds_symbols", "numeric_or_symbolic", "is_scalar", "sqrt",
            "sin", "cos", "tan", "exp", "log", "atan2", "sign", "hypot", "abs_", "sinc_half", "one", "zero", "half",
            "as_float", "matrix", "unit_or", "atan2_over", "any_zero", "any_below", "any_where", "hemisphere_sign",
            "sin_over", "to_scalar_or_array", "isclose_components", "equals_components"]
@@ -28,15 +36,6 @@ def is_symbolic(*xs) -> bool:
         return False
     import sympy
     return any(isinstance(x, sympy.Basic) for x in xs)
-
-
-def is_numeric(*xs) -> bool:
-    """True when no argument is symbolic.
-
-    >>> is_numeric(1.0, np.zeros(3))
-    True
-    """
-    return not is_symbolic(*xs)
 
 
 def is_exact(*xs) -> bool:
@@ -200,7 +199,7 @@ def any_zero(x) -> bool:
     >>> any_zero(np.array([1.0, 0.0])), any_zero(2.0)
     (True, False)
     """
-    return is_numeric(x) and bool(np.any(np.asarray(x) == 0))
+    return not is_exact(x) and bool(np.any(np.asarray(x) == 0))
 
 
 def any_where(predicate, *xs) -> bool:
@@ -219,7 +218,7 @@ def any_below(x, eps) -> bool:
     >>> any_below(np.array([1.0, 1e-301]), 1e-300)
     True
     """
-    return is_numeric(x) and bool(np.any(np.asarray(x) < eps))
+    return not is_exact(x) and bool(np.any(np.asarray(x) < eps))
 
 
 def hemisphere_sign(x):
