@@ -336,7 +336,7 @@ def dual_quaternion_skinning(vertices, weights, bones, reference="largest"):
     Examples
     --------
     >>> r = Quaternion.from_axis_angle([1, 0, 0], np.pi)
-    >>> bones = np.stack([DualQuaternion.identity().to_array(), DualQuaternion.from_rotation(r).to_array()])
+    >>> bones = DualQuaternion.concatenate([DualQuaternion.identity(), DualQuaternion.from_rotation(r)]).to_array()
     >>> dual_quaternion_skinning([[0.0, 1.0, 0.0]], [[0.5, 0.5]], bones).round(12) + 0.0  # a quarter turn
     array([[0., 0., 1.]])
     """

@@ -191,7 +191,7 @@ class DualQuaternion(NumberType):
     @classmethod
     def _coerce(cls, other):
         if isinstance(other, Dual):
-            return cls(Quaternion._coerce(other.a), Quaternion._coerce(other.b))
+            return cls(Quaternion(other.a, *(0 * other.a,) * 3), Quaternion(other.b, *(0 * other.b,) * 3))
         return super(DualQuaternion, cls)._coerce(other)
 
     def _product(self, o: "DualQuaternion") -> "DualQuaternion":

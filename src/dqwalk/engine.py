@@ -311,9 +311,8 @@ def arm_locals(mesh: SkinnedMesh, twist=0.0, bend=0.0, bend_axis=(0.0, 0.0, 1.0)
             raise
         raise ValueError(f"arm_locals: expected twist and bend as numbers or one per joint after the root "
                          f"({J - 1}), got shapes {np.shape(twist)} and {np.shape(bend)}") from None
-    q = [Quaternion.identity()] + [Quaternion.from_axis_angle(bend_axis, b) * Quaternion.from_axis_angle([1, 0, 0], t)
-                                   for t, b in zip(tw, be)]
-    return rotation_locals(mesh, np.stack([x.to_array() for x in q]))
+    q = Quaternion.from_axis_angle(bend_axis, be) * Quaternion.from_axis_angle([1, 0, 0], tw)
+    return rotation_locals(mesh, Quaternion.concatenate([Quaternion.identity(), q]).to_array())
 
 
 # -- matrices to dual quaternions --------------------------------------------------------------------------

@@ -548,9 +548,6 @@ def weight_similarity(wi, wt, sigma):
     return out
 
 
-_weight_similarity = weight_similarity  # the former private name
-
-
 def cor_centres(vertices, faces, weights, sigma=0.1, resolution=1024) -> np.ndarray:
     """Optimised centres of rotation (Le & Hodgins 2016, eq. 4), one per vertex, shape (N, 3).
 

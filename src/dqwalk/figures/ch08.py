@@ -137,7 +137,7 @@ def _sclerp_no_fix(Q0, Q1, ts):
     """Q0 (Q0* Q1)^t with a home-made power that does not negate D when its real w < 0."""
     from ..exercises.ch08 import power_without_sign_fix
     D = Q0.quaternion_conjugate() * Q1
-    return DualQuaternion.from_array(np.stack([(Q0 * power_without_sign_fix(D, float(t))).to_array() for t in ts]))
+    return DualQuaternion.concatenate([Q0 * power_without_sign_fix(D, float(t)) for t in ts])
 
 
 def sign_trap():
