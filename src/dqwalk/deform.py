@@ -413,17 +413,16 @@ def _texture(image) -> np.ndarray:
 
 
 def _triangles(arr):
-    """The grid's triangles as (T, 3) corner values: each cell (a00 a01 / a10 a11) gives (a00, a01, a10) and
+    """The grid's triangles as corner values (3, T): each cell (a00 a01 / a10 a11) gives (a00, a01, a10) and
     (a11, a10, a01), all first triangles before all second ones (the drawing order)."""
-    a00, a01, a10, a11 = arr[:-1, :-1], arr[:-1, 1:], arr[1:, :-1], arr[1:, 1:]
-    t0 = np.stack([a00, a01, a10], -1).reshape(-1, 3)
-    t1 = np.stack([a11, a10, a01], -1).reshape(-1, 3)
-    return np.concatenate([t0, t1])
+    a00, a01, a10, a11 = arr[:-1, :-1].ravel(), arr[:-1, 1:].ravel(), arr[1:, :-1].ravel(), arr[1:, 1:].ravel()
+    return np.stack([np.concatenate([a00, a11]), np.concatenate([a01, a10]), np.concatenate([a10, a01])])
 
 
 def _cover(tex, grid, deformed, extent, rows, cols):
     """Which output pixels the deformed triangles cover and their colours: flat pixel indices (N,) and float32
-    colours (C, N) from the texture planes ``tex`` (C, h, w), in drawing order (a pixel listed twice takes its last colour).
+    colours (C, N) from the texture planes ``tex`` (C, h, w), in drawing order (a pixel listed twice takes its
+    last colour).
 
     Scanline rasterisation, vectorised: for each triangle and each output row it crosses, the span of pixel
     centres inside it comes from its barycentric coordinates l₁, l₂, 1 − l₁ − l₂ (each affine in the pixel
@@ -433,59 +432,77 @@ def _cover(tex, grid, deformed, extent, rows, cols):
     h, w = tex.shape[1:]
     x0, x1, y0, y1 = extent
     sx, sy = cols / (x1 - x0), rows / (y1 - y0)
+    empty = np.zeros(0, np.int64), np.zeros((tex.shape[0], 0), np.float32)
     # output pixel coordinates of the deformed vertices (pixel (r, c) has its centre at u = c, v = r) and the
     # texture coordinates of the source vertices (texel (r, c) has its centre at col = c, row = r)
     U = _triangles((deformed[..., 0] - x0) * sx - 0.5)
     V = _triangles((y1 - deformed[..., 1]) * sy - 0.5)
-    C = _triangles(grid[..., 0] - 0.5)
-    R = _triangles((h - 0.5) - grid[..., 1])
-    e1u, e1v = U[:, 1] - U[:, 0], V[:, 1] - V[:, 0]
-    e2u, e2v = U[:, 2] - U[:, 0], V[:, 2] - V[:, 0]
+    e1u, e1v = U[1] - U[0], V[1] - V[0]
+    e2u, e2v = U[2] - U[0], V[2] - V[0]
     den = e1u * e2v - e1v * e2u
-    umin = np.maximum(np.ceil(U.min(1)), 0)
-    umax = np.minimum(np.floor(U.max(1)), cols - 1)
-    vmin = np.maximum(np.ceil(V.min(1)), 0).astype(np.int64)
-    vmax = np.minimum(np.floor(V.max(1)), rows - 1).astype(np.int64)
+    umin = np.maximum(np.ceil(np.minimum(np.minimum(U[0], U[1]), U[2])), 0)
+    umax = np.minimum(np.floor(np.maximum(np.maximum(U[0], U[1]), U[2])), cols - 1)
+    vmin = np.maximum(np.ceil(np.minimum(np.minimum(V[0], V[1]), V[2])), 0)
+    vmax = np.minimum(np.floor(np.maximum(np.maximum(V[0], V[1]), V[2])), rows - 1)
     keep = np.nonzero((umax >= umin) & (vmax >= vmin) & (np.abs(den) > 1e-12))[0]
     if keep.size == 0:
-        return np.zeros(0, np.int64), np.zeros((0, tex.shape[0]), np.float32)
-    U, V, C, R = U[keep], V[keep], C[keep], R[keep]
+        return empty
+    C = _triangles(grid[..., 0] - 0.5)[:, keep]
+    R = _triangles((h - 0.5) - grid[..., 1])[:, keep]
+    U0, V0 = U[0, keep], V[0, keep]
     e1u, e1v, e2u, e2v, d = e1u[keep], e1v[keep], e2u[keep], e2v[keep], den[keep]
     umin, umax, vmin, vmax = umin[keep], umax[keep], vmin[keep], vmax[keep]
     # barycentrics as affine functions of the pixel: l = a·u + b·v + c
     a1, b1 = e2v / d, -e2u / d
-    c1 = -(a1 * U[:, 0] + b1 * V[:, 0])
+    c1 = -(a1 * U0 + b1 * V0)
     a2, b2 = -e1v / d, e1u / d
-    c2 = -(a2 * U[:, 0] + b2 * V[:, 0])
-    a3, b3, c3 = -a1 - a2, -b1 - b2, 1.0 - c1 - c2
+    c2 = -(a2 * U0 + b2 * V0)
     # texture coordinates as affine functions of the pixel
-    dc1, dc2, dr1, dr2 = C[:, 1] - C[:, 0], C[:, 2] - C[:, 0], R[:, 1] - R[:, 0], R[:, 2] - R[:, 0]
-    ca, cb, cc = a1 * dc1 + a2 * dc2, b1 * dc1 + b2 * dc2, C[:, 0] + c1 * dc1 + c2 * dc2
-    ra, rb, rc = a1 * dr1 + a2 * dr2, b1 * dr1 + b2 * dr2, R[:, 0] + c1 * dr1 + c2 * dr2
-    # spans: one per (triangle, row crossed)
-    nrow = vmax - vmin + 1
-    st = np.repeat(np.arange(keep.size), nrow)
-    v = (vmin[st] + np.arange(st.size) - np.repeat(np.cumsum(nrow) - nrow, nrow)).astype(float)
-    lo, hi = umin[st], umax[st]
+    dc1, dc2, dr1, dr2 = C[1] - C[0], C[2] - C[0], R[1] - R[0], R[2] - R[0]
+    ca, cb, cc = a1 * dc1 + a2 * dc2, b1 * dc1 + b2 * dc2, C[0] + c1 * dc1 + c2 * dc2
+    ra, rb, rc = a1 * dr1 + a2 * dr2, b1 * dr1 + b2 * dr2, R[0] + c1 * dr1 + c2 * dr2
+    # the three conditions l + eps ≥ 0 (for l₁, l₂ and 1 − l₁ − l₂), as (3, T) tables a·u + b·v + k ≥ 0
     eps = 1e-9
+    A = np.stack([a1, a2, -a1 - a2])
+    B = np.stack([b1, b2, -b1 - b2])
+    K = np.stack([c1, c2, 1.0 - c1 - c2]) + eps
+    level = A == 0                 # a condition that does not depend on u bounds the rows: b·v + k ≥ 0
+    if level.any():                # (at most one per triangle: two would make it degenerate)
+        i, t = np.nonzero(level)
+        bt, kt = B[i, t], K[i, t]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bound = -kt / bt
+        vmin[t] = np.where(bt > 0, np.maximum(vmin[t], np.ceil(bound)), vmin[t])
+        vmax[t] = np.where(bt < 0, np.minimum(vmax[t], np.floor(bound)), vmax[t])
+        vmax[t] = np.where((bt == 0) & (kt < 0), vmin[t] - 1, vmax[t])
+    # the others bound u along a row: u ≥ p + q·v where a > 0, u ≤ p + q·v where a < 0
     with np.errstate(divide="ignore", invalid="ignore"):
-        for a, b, c in ((a1, b1, c1), (a2, b2, c2), (a3, b3, c3)):
-            al = a[st]
-            edge = (-eps - (b[st] * v + c[st])) / al           # where a·u + b·v + c = −eps along the row
-            lo = np.where(al > 0, np.maximum(lo, np.ceil(edge)), lo)
-            hi = np.where(al < 0, np.minimum(hi, np.floor(edge)), hi)
-            hi = np.where((al == 0) & (b[st] * v + c[st] < -eps), -1.0, hi)
+        P, Q = -K / A, -B / A
+    P[level], Q[level] = 0.0, 0.0     # (unused there: masked below)
+    # spans: one per (triangle, row crossed); per-triangle values reach their spans by np.repeat
+    nrow = np.maximum(vmax - vmin + 1, 0).astype(np.int64)
+    S = int(nrow.sum())
+    v = np.repeat(vmin - (np.cumsum(nrow) - nrow), nrow) + np.arange(S)
+
+    def per_span(x):
+        return np.repeat(x, nrow)
+
+    lo, hi = per_span(umin), per_span(umax)
+    for i in range(3):
+        bound = per_span(P[i]) + per_span(Q[i]) * v
+        lo = np.where(per_span(A[i] > 0), np.maximum(lo, np.ceil(bound)), lo)
+        hi = np.where(per_span(A[i] < 0), np.minimum(hi, np.floor(bound)), hi)
     n = np.maximum(hi - lo + 1, 0).astype(np.int64)
     total = int(n.sum())
     if total == 0:
-        return np.zeros(0, np.int64), np.zeros((0, tex.shape[0]), np.float32)
-    # pixel j (of all spans' pixels in a row) is pixel j − first(span) of its span, at u = lo + j − first(span)
+        return empty
+    # pixel j (counting all spans' pixels in order) lies at u = lo + j − first(span) of its span
     first = (np.cumsum(n) - n).astype(float)
     j = np.arange(total, dtype=float)
     pix = (np.repeat(v * cols + lo - first, n) + j).astype(np.int64)
-    cas, ras = ca[st], ra[st]
-    col = np.repeat(cas * (lo - first) + cb[st] * v + cc[st], n) + j * np.repeat(cas, n)
-    row = np.repeat(ras * (lo - first) + rb[st] * v + rc[st], n) + j * np.repeat(ras, n)
+    cas, ras = per_span(ca), per_span(ra)
+    col = np.repeat(cas * (lo - first) + per_span(cb) * v + per_span(cc), n) + j * np.repeat(cas, n)
+    row = np.repeat(ras * (lo - first) + per_span(rb) * v + per_span(rc), n) + j * np.repeat(ras, n)
     # bilinear texture lookup, clamped to the border, one channel plane at a time (1-d gathers are quick)
     np.clip(col, 0, w - 1, out=col)
     np.clip(row, 0, h - 1, out=row)
@@ -554,7 +571,10 @@ def rasterise(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0
     if not as_bytes and np.dtype(dtype) != np.float32:
         raise ValueError(f"rasterise: expected dtype np.float32 or np.uint8, got {dtype!r}")
     out = np.empty((rows, cols, 4), dtype=np.uint8 if as_bytes else np.float32)
-    out[...] = np.round(bg * 255) if as_bytes else bg
+    # fill with the background one pixel at a time (a pixel's 4 channels seen as one number: much quicker
+    # than broadcasting a 4-vector)
+    px = np.broadcast_to(np.round(bg * 255).astype(np.uint8) if as_bytes else bg, (4,)).copy()
+    out.view(np.uint32 if as_bytes else np.complex128)[...] = px.view(np.uint32 if as_bytes else np.complex128)[0]
     pix, colour = _cover(tex, g, f, (x0, x1, y0, y1), rows, cols)
     flat = out.reshape(-1, 4)
     for c, plane in enumerate(colour):
