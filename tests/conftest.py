@@ -20,3 +20,46 @@ def rng(request):
     """A random generator seeded from the test's own id: every test draws the same numbers whatever ran before
     it (test order, ``-n 2`` splits), and a failure reproduces alone."""
     return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
+
+
+# --- the built site (_build/html) in headless Chromium: tests/test_site.py, tests/test_site_controls.py ---------
+import functools  # noqa: E402
+import http.server  # noqa: E402
+import pathlib  # noqa: E402
+import threading  # noqa: E402
+
+SITE_HTML = pathlib.Path(__file__).resolve().parents[1] / "_build" / "html"
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):  # keep pytest's output clean
+        pass
+
+
+@pytest.fixture(scope="module")
+def server(request):
+    """The built site served on 127.0.0.1 for one test module: its base URL. The module's ``require_site()``,
+    when it has one, runs first (it fails or skips the test when the site was not built)."""
+    getattr(request.module, "require_site", lambda: None)()
+    handler = functools.partial(_QuietHandler, directory=str(SITE_HTML))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+@pytest.fixture(scope="module")
+def browser(server):
+    """Debian's Chromium, headless through the playwright package (never ``playwright install``), started after
+    ``server`` (so a missing site is reported first). Modules with their own ``browser`` fixture override it."""
+    if not pathlib.Path(CHROMIUM).exists():
+        pytest.fail(f"{CHROMIUM} is missing: apt-get install -y chromium (.ci/run does this)")
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS, headless=True)
+        yield b
+        b.close()

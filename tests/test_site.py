@@ -8,12 +8,9 @@ render their controls. Chapter pages are screenshotted into _build/screenshots/ 
 """
 from __future__ import annotations
 
-import functools
-import http.server
 import json
 import pathlib
 import re
-import threading
 import urllib.parse
 
 import pytest
@@ -24,9 +21,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 EXECUTED = ROOT / "_build" / "jupyter_execute"
 SHOTS = ROOT / "_build" / "screenshots"
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 MISSING = "run make site first: no built site in _build/html"
 TYPESET_ALL = """(() => {
     let value;
@@ -54,39 +48,11 @@ PAGES = _pages()
 CHAPTERS = [p for p in PAGES if p.startswith("notebooks/")]
 
 
-def _require_build():
+def require_site():
+    """Fail unless the site was built; also run by the ``server`` fixture of tests/conftest.py (which serves
+    _build/html and which its ``browser`` fixture needs) before it serves."""
     if not (HTML / "index.html").is_file():
         pytest.fail(MISSING)
-
-
-# --- serving and the browser --------------------------------------------------------------------------------
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):  # keep pytest's output clean
-        pass
-
-
-@pytest.fixture(scope="module")
-def server():
-    _require_build()
-    handler = functools.partial(_Quiet, directory=str(HTML))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
-    httpd.server_close()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    _require_build()
-    if not pathlib.Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: apt-get install -y chromium (.ci/run does this)")
-    from playwright.sync_api import sync_playwright
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
-        yield b
-        b.close()
 
 
 class Visit:
@@ -130,12 +96,12 @@ class Visit:
 
 
 def test_site_was_built():
-    _require_build()
+    require_site()
     assert CHAPTERS, "the site has no chapter pages under notebooks/"
 
 
 def test_every_committed_notebook_has_a_page_linked_from_the_landing_page():
-    _require_build()
+    require_site()
     committed = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
     built = sorted(pathlib.Path(p).stem for p in CHAPTERS)
     assert built == committed, f"the site is stale (run make site): pages {built}, notebooks {committed}"
@@ -146,7 +112,7 @@ def test_every_committed_notebook_has_a_page_linked_from_the_landing_page():
 
 
 def test_vendored_scripts_stay_out_of_static_and_no_cdn_in_html():
-    _require_build()
+    require_site()
     assert (HTML / "vendor" / "mathjax" / "tex-mml-chtml.js").is_file()
     assert (HTML / "vendor" / "html-manager" / "embed.js").is_file()
     assert not list((HTML / "_static").rglob("tex-mml-chtml.js")), "MathJax must not sit in _static/"
@@ -612,7 +578,7 @@ def test_search_snippets_show_prose(browser, server):
 
 
 def test_claims_page_links_every_claim_to_a_checking_cell():
-    _require_build()
+    require_site()
     import sys
     sys.path.insert(0, str(ROOT / "site"))
     import dqwalk_site
@@ -633,7 +599,7 @@ def test_claims_page_links_every_claim_to_a_checking_cell():
 
 
 def test_every_page_links_the_downloads_and_they_exist():
-    _require_build()
+    require_site()
     for name in ("dqwalk-course.zip", "dqwalk-course.pdf"):
         f = HTML / "download" / name
         assert f.is_file() and f.stat().st_size > 10_000, f"{f} is missing: make site builds it"
@@ -652,7 +618,7 @@ def test_download_archive_installs_and_runs_in_a_fresh_folder(tmp_path):
     import sys
     import sysconfig
     import zipfile
-    _require_build()
+    require_site()
     with zipfile.ZipFile(HTML / "download" / "dqwalk-course.zip") as z:
         names = z.namelist()
         z.extractall(tmp_path)

@@ -8,10 +8,7 @@ its slider and readout but not its picture — exactly what this test catches.
 """
 from __future__ import annotations
 
-import functools
-import http.server
 import pathlib
-import threading
 
 import pytest
 
@@ -19,9 +16,6 @@ pytestmark = pytest.mark.site
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 CHAPTERS = sorted(str(p.relative_to(HTML)) for p in (HTML / "notebooks").glob("*.html")) \
     if (HTML / "notebooks").is_dir() else []
 CONTROLS = ("article input[type=range], article select, article input[type=checkbox], "
@@ -47,31 +41,10 @@ def _pictures(control) -> tuple:
     return control.evaluate(PICTURES), tuple(shots)
 
 
-@pytest.fixture(scope="module")
-def server():
+def require_site():
+    """Run by the ``server`` fixture of tests/conftest.py (which ``browser`` there needs) before it serves."""
     if not CHAPTERS:
         pytest.skip("no built site in _build/html (make site)")
-
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, *args):
-            pass
-
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(HTML)))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
-    httpd.server_close()
-
-
-@pytest.fixture(scope="module")
-def browser(server):
-    if not pathlib.Path(CHROMIUM).exists():
-        pytest.fail(f"{CHROMIUM} is missing: apt-get install -y chromium (.ci/run does this)")
-    from playwright.sync_api import sync_playwright
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
-        yield b
-        b.close()
 
 
 def _move(control):
