@@ -167,7 +167,7 @@ def _hostile_cases(mesh):
         (lambda: skinning_matrices(nan, I2), ValueError, "NaN"),
         (lambda: skinning_matrices(np.eye(4), np.eye(4)), ValueError, "shape"),
         (lambda: dual_quaternions_from_matrices([[1, 2], [3]]), ValueError, "rectangular"),
-        (lambda: dual_quaternions_from_matrices("abc"), TypeError, "real matrices"),
+        (lambda: dual_quaternions_from_matrices("abc"), TypeError, "real numbers for matrices"),
         (lambda: align_signs(np.full((2, 8), np.nan)), ValueError, "NaN"),
         (lambda: align_signs(np.ones((2, 8)), [-1, 0.5]), TypeError, "integer parents"),
         (lambda: sign_obstruction([1, 2], [1], [1, 0, 0, 0]), ValueError, "4-vectors"),

@@ -46,8 +46,9 @@ __all__ = ["SkinnedMesh", "mesh_from_arm", "limit_influences", "joint_world_matr
 MAX_INFLUENCES = 4
 
 
-def _real(x, what, name="input"):
-    """A float array of ``x``, or a clear TypeError / ValueError (not a bare numpy error) naming ``what``."""
+def _real(x, what, name="input", finite=True):
+    """A float array of ``x``, or a clear TypeError / ValueError (not a bare numpy error) naming ``what``
+    (``finite=False``: NaN and infinity are left for the caller to report)."""
     try:
         a = np.asarray(x)
     except ValueError:
@@ -55,7 +56,7 @@ def _real(x, what, name="input"):
     if a.dtype.kind not in "biuf":
         raise TypeError(f"{what}: expected real numbers for {name}, got dtype {a.dtype}")
     a = a.astype(float)
-    if not np.all(np.isfinite(a)):
+    if finite and not np.all(np.isfinite(a)):
         raise ValueError(f"{what}: {name} holds NaN or infinity")
     return a
 
@@ -344,13 +345,7 @@ def dual_quaternions_from_matrices(matrices, layout: str = "column", atol: float
     ValueError: dual_quaternions_from_matrices: matrix 0 has its translation (1, 2, 3) in the bottom row: it is a row-vector (DirectXMath) matrix; pass layout="row" (or its transpose)
     """
     what = "dual_quaternions_from_matrices"
-    try:
-        M = np.asarray(matrices)
-    except ValueError:
-        raise ValueError(f"{what}: expected a rectangular array of matrices (K, 4, 4)") from None
-    if M.dtype.kind not in "biuf":
-        raise TypeError(f"{what}: expected real matrices, got dtype {M.dtype}")
-    M = M.astype(float)
+    M = _real(matrices, what, "matrices", finite=False)
     if M.shape == (4, 4):
         M = M[None]
     if M.ndim != 3 or M.shape[1:] != (4, 4):
