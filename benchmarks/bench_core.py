@@ -154,7 +154,60 @@ def measure(setting: str) -> list[tuple[str, float, str]]:
         raise RuntimeError(f"bench_core --threads {setting}: the BLAS thread variables of this process "
                            f"({ {k: os.environ.get(k) for k in THREAD_VARS} }) do not match the setting")
     tag = label(setting, blas_threads())
-    return [(f"{name} [{tag}]", value, note) for name, value, note in comparisons()]
+    rows = [(f"{name} [{tag}]", value, note) for name, value, note in comparisons()]
+    if setting == "default":
+        rows += pool_rows(tag)
+    return rows
+
+
+def worker_cpu_ticks() -> int | None:
+    """CPU time (clock ticks) so far of this process's threads other than the main one: BLAS's worker pool."""
+    try:
+        ticks = 0
+        for tid in os.listdir("/proc/self/task"):
+            if int(tid) != os.getpid():
+                with open(f"/proc/self/task/{tid}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+                ticks += int(fields[11]) + int(fields[12])  # utime + stime
+        return ticks
+    except OSError:
+        return None
+
+
+def pool_rows(tag: str, calls: int = 20) -> list[tuple[str, float, str]]:
+    """Whether our rotation paths wake BLAS's thread pool (the cause of a slowdown under the default setting:
+    a 3×3 BLAS product per call, spread over threads that then spin). Counted in CPU ticks of the worker threads,
+    which load on the machine does not change, unlike the timings."""
+    import time
+    from scipy.spatial.transform import Rotation
+    from dqwalk import DualQuaternion, Quaternion
+
+    if worker_cpu_ticks() is None:
+        return []
+    rng = np.random.default_rng(7)
+    q = rng.normal(size=(N, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    v, t = rng.normal(size=(N, 3)), rng.normal(size=(N, 3))
+    Q = Quaternion.from_array(q)
+    D = DualQuaternion.from_rotation_translation(Q, t)
+    ours = [lambda: Q[0].rotate(v), lambda: Q.rotate(v), lambda: D[0].apply(v), lambda: D.apply(v)]
+    R1, m = Rotation.from_quat(q[0, [1, 2, 3, 0]]), Q[0].to_matrix()
+    peers = {"scipy Rotation.apply (one)": lambda: R1.apply(v), "v @ R.T": lambda: v @ m.T}
+
+    def ticks(fns):
+        time.sleep(0.5)  # a pool woken before stops spinning first
+        t0 = worker_cpu_ticks()
+        for f in fns:
+            for _ in range(calls):
+                f()
+        return worker_cpu_ticks() - t0
+
+    mine = ticks(ours)
+    theirs = ", ".join(f"{k} {ticks([f])}" for k, f in peers.items())
+    return [(f"BLAS worker-thread CPU in our rotations [{tag}]", mine,
+             f"clock ticks over {calls} calls each of Quaternion.rotate and DualQuaternion.apply on 1e6 vectors "
+             f"(one and 1e6 transforms); for comparison, {calls} calls of {theirs}; target 0: "
+             f"{verdict(mine, 0)}")]
 
 
 def run() -> list[tuple[str, float, str]]:
