@@ -6,7 +6,7 @@ import numpy as np
 
 from ..deform import deform_points, grid_points, inverse_square_weights, jacobian_determinant, local_linear_parts
 from ..widgets._base import new_figure
-from ..widgets.ch06 import (CANVAS, DEFAULT_POSITIONS, HANDLE_NAMES, compute_deformation, draw_handles,
+from ..widgets.ch06 import (CANVAS, DEFAULT_POSITIONS, HANDLE_NAMES, PhotoMesh, compute_deformation, draw_handles,
                             handles_from_params, photo)
 
 __all__ = ["handles_on_photo", "lbs_vs_dc", "comparison_state", "FIGURES"]
@@ -65,8 +65,6 @@ def lbs_vs_dc(angle=COMPARISON_ANGLE):
     local transform (1 for a rigid one)."""
     from matplotlib.colors import TwoSlopeNorm
 
-    from ..deform import rasterise
-
     s = comparison_state(angle)
     img = photo()
     g = s["grid"]
@@ -74,14 +72,14 @@ def lbs_vs_dc(angle=COMPARISON_ANGLE):
     fig = new_figure((8.5, 12.5))
     axes = fig.subplots(3, 2)
     norm = TwoSlopeNorm(vmin=-0.5, vcenter=1.0, vmax=2.0)
-    shape = (int(CANVAS[3] - CANVAS[2]) // 2, int(CANVAS[1] - CANVAS[0]) // 2)
     names = {"dc": "dual complex blend", "lbs": "matrix blend (LBS)"}
     for j, key in enumerate(("dc", "lbs")):
         ax = axes[0, j]
-        ax.imshow(rasterise(img, g, s[key], CANVAS, shape), extent=CANVAS, interpolation="bilinear")
+        ax.add_artist(PhotoMesh(CANVAS)).set_mesh(g, s[key])      # rasterised at the saved figure's pixels
         draw_handles(ax, s["handles"], labels=False)
         ax.set_xlim(CANVAS[:2])
         ax.set_ylim(CANVAS[2:])
+        ax.set_aspect("equal")
         ax.set_title(f"{names[key]}, head turned {angle:.0f}°", fontsize=9)
         det = s[f"det_{key}"]
         ax = axes[1, j]
