@@ -250,6 +250,12 @@ def test_rasterise_sees_changes_of_a_writeable_image_and_caches_a_read_only_one(
     first = rasterise(img, g, g, (0, 50, 0, 60), (60, 50))
     img[...] = 0                                     # writeable: converted again on each call
     assert rasterise(img, g, g, (0, 50, 0, 60), (60, 50))[..., :3].max() == 0 and first[..., :3].max() > 0
+    base = _image()
+    view = base.view()
+    view.setflags(write=False)                       # read-only, but a view of an array that can change
+    assert rasterise(view, g, g, (0, 50, 0, 60), (60, 50))[..., :3].max() > 0
+    base[...] = 0
+    assert rasterise(view, g, g, (0, 50, 0, 60), (60, 50))[..., :3].max() == 0
     frozen = _image()
     frozen.setflags(write=False)
     again = [rasterise(frozen, g, g, (0, 50, 0, 60), (60, 50)) for _ in range(2)]

@@ -35,6 +35,7 @@ array([[ 0.,  0.],
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -386,17 +387,26 @@ def sample_image(image, points) -> np.ndarray:
 
 
 _TEXTURES: dict = {}
+_TEXTURES_LOCK = threading.Lock()
+
+
+def _frozen(a) -> bool:
+    """Whether the array cannot change: read-only, and so is every array it is a view of."""
+    while isinstance(a, np.ndarray):
+        if a.flags.writeable:
+            return False
+        a = a.base
+    return True
 
 
 def _texture(image) -> np.ndarray:
     """The image as float32 colour planes (C, h, w) in [0, 1]: C = 3 (grey repeated; opaque) or 4 (with alpha).
 
-    Read-only arrays (like :func:`dqwalk.widgets.ch06.photo`) are converted once and kept: a slider move
-    rasterises the same photograph again and again.
+    Arrays that cannot change (read-only, like :func:`dqwalk.widgets.ch06.photo`) are converted once and kept:
+    a slider move rasterises the same photograph again and again.
     """
-    key = None
-    if isinstance(image, np.ndarray) and not image.flags.writeable:
-        key = (id(image), image.shape, image.dtype.str)
+    key = (id(image), image.shape, image.dtype.str) if isinstance(image, np.ndarray) and _frozen(image) else None
+    if key is not None:
         hit = _TEXTURES.get(key)
         if hit is not None and hit[0] is image:
             return hit[1]
@@ -405,10 +415,11 @@ def _texture(image) -> np.ndarray:
         a = np.repeat(a, 3, axis=-1)
     planes = np.ascontiguousarray(np.moveaxis(a, -1, 0), dtype=np.float32)
     if key is not None:
-        if len(_TEXTURES) >= 8:
-            _TEXTURES.pop(next(iter(_TEXTURES)))
         planes.setflags(write=False)
-        _TEXTURES[key] = (image, planes)     # holds the image, so its id stays its own
+        with _TEXTURES_LOCK:                 # widgets render on worker threads
+            while len(_TEXTURES) >= 8:
+                _TEXTURES.pop(next(iter(_TEXTURES)))
+            _TEXTURES[key] = (image, planes)     # holds the image, so its id stays its own
     return planes
 
 

@@ -138,7 +138,8 @@ def photo_level(k: int) -> np.ndarray:
 class PhotoMesh(Artist):
     """The photograph texture-mapped on a deformed grid (:func:`dqwalk.deform.rasterise`), rasterised when drawn
     at exactly the canvas pixels the extent covers — no resampling afterwards, whatever the dpi — from the
-    :func:`photo_level` whose texels are closest to (and not smaller than) those pixels."""
+    coarsest :func:`photo_level` whose texels are still no larger than those pixels (so it neither blurs nor
+    aliases)."""
 
     zorder = 0
 
@@ -170,6 +171,8 @@ class PhotoMesh(Artist):
 
     def get_window_extent(self, renderer=None):
         from matplotlib.transforms import Bbox
+        if self.axes is None or self._mesh is None:
+            return Bbox.null()
         if renderer is None:
             renderer = self.get_figure(root=True)._get_renderer()
         mag, l, b, r, t = self._pixels(renderer)
