@@ -46,7 +46,10 @@ def is_exact(*xs) -> bool:
     >>> is_exact(np.array([sp.Symbol('x'), 1], dtype=object)), is_exact(np.zeros(3), 2.0)
     (True, False)
     """
-    return any(isinstance(x, np.ndarray) and x.dtype == object for x in xs) or is_symbolic(*xs)
+    for x in xs:
+        if isinstance(x, np.ndarray) and x.dtype.kind == "O":
+            return True
+    return is_symbolic(*xs)
 
 
 def holds_symbols(a) -> bool:
