@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from dqwalk import DualComplex
@@ -89,3 +90,16 @@ def test_repr_latex_and_shape():
     assert eval(repr(q), {"DualComplex": DualComplex}).isclose(q)
     assert DualComplex(1, 2, 3, 4)._repr_latex_() == r"$$1 + 2 i + 3 \varepsilon + 4 i\varepsilon$$"
     assert DualComplex.from_rotation_translation(np.zeros(3), [0.0, 0.0]).shape == (3,)
+
+
+def test_from_matrix_is_one_formula_for_floats_and_symbols():
+    a, x, y = sp.symbols("a x y", real=True)
+    exact = DualComplex.from_rotation_translation(a, [x, y])
+    back = DualComplex.from_matrix(exact.to_matrix())
+    values = {a: 0.7, x: 1.5, y: -2.0}
+    got = DualComplex(*(float(sp.N(c.subs(values))) for c in back._components()))
+    assert got.isclose(DualComplex.from_rotation_translation(0.7, [1.5, -2.0]), up_to_sign=True)
+    m = exact.to_matrix()
+    assert m.dtype == object and m[2, 2] == 1 and m[2, 0] == 0     # exact constants, not 1.0 / 0.0
+    with pytest.raises(ValueError, match=r"last row \(0, 0, 1\), got"):
+        DualComplex.from_matrix(np.array([[1.0, 0, 0], [0, 1, 0], [0, 1, 1]]))

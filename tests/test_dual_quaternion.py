@@ -118,3 +118,21 @@ def test_repr_latex_and_shape(rng):
     latex = DualQuaternion.from_array([1, 0, 0, 0, 0, 1, 0, 0])._repr_latex_()
     assert latex == r"$$\left(1\right) + \left(i\right)\varepsilon$$"
     assert DualQuaternion.random(6, rng).shape == (6,)
+
+
+def test_symbolic_paths_agree_with_the_float_paths():
+    """Each method whose float version is guarded (apply, to_screw, log, exp, power, sclerp) gives the float
+    answer once its symbols are given values."""
+    a, b, t = sp.symbols("a b t", real=True)
+    values = {a: 1.1, b: 0.4, t: 0.3}
+    Q = DualQuaternion.from_screw([0, 0, 1], a, b, point=[1, 0, 0])
+    F = DualQuaternion.from_screw([0, 0, 1], 1.1, 0.4, point=[1.0, 0.0, 0.0])
+    num = lambda e: np.array([float(sp.N(sp.sympify(c).subs(values))) for c in np.ravel(e)])  # noqa: E731
+    np.testing.assert_allclose(num(Q.apply([0, 1, 0])), F.apply([0.0, 1.0, 0.0]), atol=1e-12)
+    np.testing.assert_allclose(num(Q.to_matrix()), F.to_matrix().ravel(), atol=1e-12)
+    np.testing.assert_allclose(num(Q.log()._components()), F.log().to_array(), atol=1e-12)
+    np.testing.assert_allclose(num(Q.log().exp()._components()), F.to_array(), atol=1e-12)
+    np.testing.assert_allclose(num((Q ** t)._components()), (F ** 0.3).to_array(), atol=1e-12)
+    np.testing.assert_allclose(num(sclerp(DualQuaternion.identity(), F, t)._components()),
+                               sclerp(DualQuaternion.identity(), F, 0.3).to_array(), atol=1e-12)
+    assert (Q ** 2).equals(Q * Q)                                     # integer powers of symbols: exact
