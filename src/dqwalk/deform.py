@@ -587,15 +587,18 @@ def rasterise(image, grid, deformed, extent, shape, background=(1.0, 1.0, 1.0, 0
     px = np.broadcast_to(np.round(bg * 255).astype(np.uint8) if as_bytes else bg, (4,)).copy()
     out.view(np.uint32 if as_bytes else np.complex128)[...] = px.view(np.uint32 if as_bytes else np.complex128)[0]
     pix, colour = _cover(tex, g, f, (x0, x1, y0, y1), rows, cols)
-    flat = out.reshape(-1, 4)
+    # the covered pixels' RGBA side by side, then written in one go (again a pixel seen as one number)
+    rgba = np.empty((pix.size, 4), out.dtype)
     for c, plane in enumerate(colour):
         if as_bytes:
             np.clip(plane, 0.0, 1.0, out=plane)
             plane *= 255.0
             plane += 0.5            # the assignment truncates: this rounds
-        flat[pix, c] = plane
+        rgba[:, c] = plane
     if len(colour) == 3:
-        flat[pix, 3] = 255 if as_bytes else 1.0
+        rgba[:, 3] = 255 if as_bytes else 1.0
+    one = np.uint32 if as_bytes else np.complex128
+    out.view(one).reshape(-1)[pix] = rgba.view(one).reshape(-1)
     return out
 
 
