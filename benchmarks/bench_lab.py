@@ -197,16 +197,67 @@ def run_all(page, timeout=240_000):
         except Exception:
             if attempt == 3:
                 raise
-    page.wait_for_function("""() => {
+    try:
+        _wait_ran(page, timeout)
+    except Exception as e:
+        raise RuntimeError(f"Run All did not finish in {timeout / 1000:.0f} s: {notebook_state(page)}") from e
+
+
+def notebook_state(page) -> dict:
+    """What the visible notebook shows (for a failure message): the cells still running or queued with the
+    start of their source, the prompts' count, the kernel status, a dialog's text, the error outputs."""
+    try:
+        state = page.evaluate("""() => {
+            const p = %s;
+            if (!p) return {panel: null};
+            const cells = [...p.querySelectorAll('.jp-CodeCell')];
+            const prompt = c => (c.querySelector('.jp-InputPrompt')?.textContent || '').trim();
+            const busy = cells.map((c, i) => [i, prompt(c), (c.querySelector('.cm-content')?.textContent || '')
+                .slice(0, 80)]).filter(([, t]) => t.includes('*'));
+            return {cells: cells.length, numbered: cells.filter(c => /\\d/.test(prompt(c))).length, busy: busy,
+                    status: p.querySelector('.jp-Notebook-ExecutionIndicator')?.getAttribute('data-status'),
+                    dialog: document.querySelector('.jp-Dialog')?.innerText?.slice(0, 200) || null,
+                    errors: [...p.querySelectorAll('.jp-OutputArea-output[data-mime-type$="error"], '
+                             + '.jp-OutputArea-output[data-mime-type$="stderr"]')].map(e => e.textContent.slice(0, 200))};
+        }""" % PANEL)
+    except Exception as e:  # the page itself may be gone
+        state = {"unreadable": f"{type(e).__name__}: {e}"[:200]}
+    state["dialogs answered"] = DIALOGS_SEEN[-3:]
+    return state
+
+
+def _wait_ran(page, timeout):
+    """Wait until the last cell has run (or one raised), none is queued or running, and the kernel is idle.
+    If the kernel sits idle with cells left unrun and none queued (Run All issued while the kernel was still
+    coming up drops the queue), issue Run All once more."""
+    probe = """() => {
         const p = %s;
-        if (!p) return false;
+        if (!p) return 'none';
         const prompts = [...p.querySelectorAll('.jp-CodeCell .jp-InputPrompt')].map(e => e.textContent);
-        const s = p.querySelector('.jp-Notebook-ExecutionIndicator');
-        const failed = p.querySelector('.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.error"]');
+        const idle = p.querySelector('.jp-Notebook-ExecutionIndicator')?.getAttribute('data-status') === 'idle';
+        // Lab renders an error output with the stderr renderer: either mime type marks a cell that raised
+        const failed = p.querySelector('.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.error"], '
+                                       + '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]');
         const last = prompts.length ? prompts[prompts.length - 1] : '[1]';
-        return !prompts.some(t => t.includes('*')) && (/\\d/.test(last) || failed) && s
-               && s.getAttribute('data-status') === 'idle';
-    }""" % PANEL, timeout=timeout)
+        if (prompts.some(t => t.includes('*')) || !idle) return 'running';
+        return (/\\d/.test(last) || failed) ? 'done' : 'stalled';
+    }""" % PANEL
+    deadline, stalled_since, rerun = time.time() + timeout / 1000, None, False
+    while time.time() < deadline:
+        answer_dialogs(page)
+        state = page.evaluate(probe)
+        if state == "done":
+            return
+        if state == "stalled":
+            stalled_since = stalled_since or time.time()
+            if time.time() - stalled_since > 5 and not rerun:
+                rerun, stalled_since = True, None
+                page.keyboard.press("Escape")
+                _command(page, "Run", "Run All Cells")
+        else:
+            stalled_since = None
+        page.wait_for_timeout(250)
+    raise TimeoutError(f"Run All did not finish in {timeout / 1000:.0f} s (re-issued once: {rerun})")
 
 
 def error_outputs(page) -> list[str]:

@@ -2,6 +2,8 @@
 
 * Nothing reaches the internet: no news feed, no update check, no extension manager (``overrides.json``,
   read from this folder as Lab's application settings, also turns off the "receive news?" prompt).
+* A notebook opens with its kernel started, never with a "Select Kernel" dialog (``autoStartDefaultKernel``:
+  on a busy machine Lab could ask before it had matched the notebook's kernel, and the question blocked Run All).
 * Widgets live in the kernel and are not saved (``saveState: false``). A saved notebook therefore keeps no
   live widget: on save, each widget view in an output is replaced by a short note saying what to do
   (run the cell), instead of "Error displaying widget: model not found" on reopening.
