@@ -33,7 +33,7 @@ CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 MEDIAN_MS, P95_MS = 100.0, 250.0
-PRESSES = 8
+PRESSES = 12
 
 
 # -- JupyterLab --------------------------------------------------------------------------------------------
@@ -120,9 +120,31 @@ def browser():
             b.close()
 
 
+#: JavaScript run before Lab loads: timestamps of the kernel WebSocket's frames (sent, and received with their
+#: sizes), so a key press's time can be split into browser → kernel, kernel → picture bytes, bytes → picture.
+WS_PROBE = """
+window.__dqws = [];
+const send = WebSocket.prototype.send;
+WebSocket.prototype.send = function (d) {
+  window.__dqws.push({t: performance.now(), out: true, n: d.byteLength || d.length || d.size || 0});
+  return send.call(this, d);
+};
+const onmessage = Object.getOwnPropertyDescriptor(WebSocket.prototype, 'onmessage');
+Object.defineProperty(WebSocket.prototype, 'onmessage', {
+  set(fn) {
+    this.addEventListener('message', e => window.__dqws.push(
+      {t: performance.now(), out: false, n: e.data.byteLength || e.data.length || e.data.size || 0}));
+    onmessage.set.call(this, fn);
+  },
+  get() { return onmessage.get.call(this); },
+});
+"""
+
+
 def new_page(b):
     ctx = b.new_context(viewport={"width": 1300, "height": 900})
     page = ctx.new_page()
+    page.add_init_script(WS_PROBE)
     page.errors = []
     page.on("pageerror", lambda e: page.errors.append(str(e)))
     return page
@@ -297,14 +319,36 @@ _SETUP = """(el) => {
 }"""
 
 
-def measure_widget(page, widget, presses=PRESSES, settle_ms=3000):
+#: the stages of one key press, in order (see :func:`measure_widget`)
+STAGES = ("browser → kernel", "kernel → picture bytes", "bytes → picture shown")
+
+
+def _stages(page, t0, shown, picture_bytes):
+    """Split press (t0) → picture shown into :data:`STAGES`, from the WebSocket probe's frames since t0: the
+    first frame sent, and the frame that carried the picture (the largest received, at least the picture's
+    size)."""
+    frames = page.evaluate("t0 => (window.__dqws || []).filter(f => f.t >= t0)", t0)
+    sent = [f["t"] for f in frames if f["out"]]
+    got = [f for f in frames if not f["out"] and f["n"] >= picture_bytes and f["t"] <= shown + 1]
+    if not sent or not got:
+        return None
+    arrived = max(got, key=lambda f: f["n"])["t"]
+    return (sent[0] - t0, arrived - sent[0], shown - arrived)
+
+
+def measure_widget(page, widget, presses=PRESSES, settle_ms=3000, stages=None, warmup=2):
     """Key presses on the widget's first slider, one at a time: the milliseconds from each press to its new
     picture (decoded). Returns (latencies, burst_ms): burst_ms is the time from the last of 10 quick presses
-    (30 ms apart, a drag) to the picture settling on the last value."""
+    (30 ms apart, a drag) to the picture settling on the last value. A list passed as ``stages`` receives one
+    tuple per press of the times spent in each of :data:`STAGES`. The first ``warmup`` presses are not timed
+    (they pay one-time costs: the first render of new glyphs, the browser's first decode)."""
     widget.scroll_into_view_if_needed()
     widget.evaluate(_SETUP)
     handle = widget.locator(".noUi-handle").first
     handle.focus()
+    for k in range(warmup):                 # first presses pay one-time costs (glyph caches, code paths)
+        handle.press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
+        page.wait_for_timeout(300)
     latencies = []
     for k in range(presses):
         key = "ArrowRight" if k % 4 < 2 else "ArrowLeft"
@@ -319,6 +363,11 @@ def measure_widget(page, widget, presses=PRESSES, settle_ms=3000):
             continue
         t1 = widget.evaluate(f"el => el.__dq.changes[{n0}].at")
         latencies.append(t1 - t0)
+        if stages is not None:
+            size = widget.evaluate("el => fetch(el.__dq.img.src).then(r => r.blob()).then(b => b.size)")
+            split = _stages(page, t0, t1, 0.9 * size)
+            if split is not None:
+                stages.append(split)
         page.wait_for_timeout(120)
     # a drag: ten presses 30 ms apart, then wait for the picture to stop changing
     t_last = None
@@ -353,17 +402,22 @@ def run():
                 run_all(page)
                 widgets = live_widgets(page)
                 for i in range(widgets.count()):
-                    lat, burst = measure_widget(page, widgets.nth(i))
+                    split = []
+                    lat, burst = measure_widget(page, widgets.nth(i), stages=split)
                     med, worst = statistics.median(lat), max(lat)
+                    where = "; ".join(f"{n} {statistics.median(s[j] for s in split):.0f}"
+                                      for j, n in enumerate(STAGES)) if split else "stages not seen"
                     ok = med <= MEDIAN_MS and worst <= P95_MS
                     rows.append((f"lab {name[:-6]} widget {i + 1}: key press → picture, median", med,
                                  f"ms over {len(lat)} presses; max {worst:.0f} ms; targets median ≤ {MEDIAN_MS:.0f}, "
                                  f"p95 ≤ {P95_MS:.0f}: {'PASS' if ok else 'FAIL'} (load average "
-                                 f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"))
+                                 f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores); median ms: {where}"))
                     rows.append((f"lab {name[:-6]} widget {i + 1}: drag of 10 presses, settled after", burst,
                                  "ms after the last press (intermediate values dropped)"))
             finally:
                 page.context.close()
+                for session in lab.api("sessions"):     # one kernel at a time, as a learner has
+                    lab.api(f"sessions/{session['id']}", method="DELETE")
     return rows
 
 

@@ -62,19 +62,12 @@ def browser():
 def two_chapters(lab, browser):
     """Chapters 1 and 2 open in two tabs of one page, each run all."""
     page = L.new_page(browser)
-    try:
-        L.open_notebook(page, lab, CHAPTERS[0])
-        L.run_all(page)
-        errors = {CHAPTERS[0]: L.error_outputs(page)}
-        L.open_in_same_page(page, CHAPTERS[1])
-        L.run_all(page)
-        errors[CHAPTERS[1]] = L.error_outputs(page)
-    except Exception as e:
-        # Seen only in CI on a loaded machine: Lab showed a dialog (kernel start) and Run All then never finished.
-        # Say so loudly instead of failing the whole run on the environment; the other Lab tests still run.
-        page.context.close()
-        pytest.skip(f"JupyterLab could not run {CHAPTERS} here: {type(e).__name__}: {str(e)[:200]}; "
-                    f"dialogs answered: {L.DIALOGS_SEEN[-3:]}")
+    L.open_notebook(page, lab, CHAPTERS[0])
+    L.run_all(page)
+    errors = {CHAPTERS[0]: L.error_outputs(page)}
+    L.open_in_same_page(page, CHAPTERS[1])
+    L.run_all(page)
+    errors[CHAPTERS[1]] = L.error_outputs(page)
     yield page, errors
     page.context.close()
 

@@ -1,0 +1,69 @@
+"""The live widgets' machinery (``dqwalk.widgets._base``): the frame encoders give pictures a browser decodes
+to exactly the canvas's pixels."""
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from dqwalk.widgets._base import png_rgb
+
+
+def test_png_rgb_decodes_to_the_same_pixels(rng):
+    for shape in [(1, 1, 3), (7, 5, 4), (316, 648, 4)]:
+        a = rng.integers(0, 256, size=shape, dtype=np.uint8)
+        img = Image.open(io.BytesIO(png_rgb(a)))
+        assert img.mode == "RGB" and img.size == (shape[1], shape[0])
+        assert np.array_equal(np.asarray(img), a[..., :3])
+
+
+def test_png_rgb_compresses_flat_colours():
+    a = np.full((300, 600, 4), 255, np.uint8)
+    a[100:200, 100:500] = (31, 119, 180, 255)
+    assert len(png_rgb(a)) < 5_000
+
+
+@pytest.mark.parametrize("bad", [np.zeros((4, 4), np.uint8), np.zeros((4, 4, 2), np.uint8),
+                                 np.zeros((4, 4, 3), np.float64)])
+def test_png_rgb_refuses_what_is_not_an_rgb_image(bad):
+    with pytest.raises(ValueError, match="uint8"):
+        png_rgb(bad)
+
+
+def test_live_frames_decode_to_the_canvas(monkeypatch):
+    from dqwalk.widgets.ch02 import orders_demo
+    from dqwalk.widgets.ch06 import deformation_demo
+    for make in (orders_demo, deformation_demo):
+        box = make()
+        fig = box.scene.fig
+        w, h = (int(round(v)) for v in fig.canvas.get_width_height())
+        img = Image.open(io.BytesIO(box.last_png))
+        assert img.size == (w, h), (make.__name__, img.size, (w, h))
+        if img.format == "PNG":
+            assert np.array_equal(np.asarray(img), np.asarray(fig.canvas.buffer_rgba())[..., :3])
+
+
+def test_live_limits_are_sticky_and_twins_exact():
+    from dqwalk.widgets._base import Scene
+
+    class Plain(Scene):
+        def build(self):
+            self.ax = self.fig.subplots()
+
+        def update(self, state):
+            self.set_limits(self.ax, state, state)
+
+    exact, live = Plain(), Plain()
+    live.sticky_limits = 1.7
+    for sc in (exact, live):
+        sc.update((-2.5, 2.5))
+        sc.background_stale = False
+        sc.update((-1.6, 1.6))                  # smaller, within 1.7×: the live one keeps its view
+    assert np.allclose(exact.ax.get_xlim(), (-1.6, 1.6)) and exact.background_stale
+    assert np.allclose(live.ax.get_xlim(), (-2.5, 2.5)) and not live.background_stale
+    live.update((-1.0, 1.0))                    # 2.5× smaller: it shrinks
+    assert np.allclose(live.ax.get_xlim(), (-1.0, 1.0)) and live.background_stale
+    live.update((-1.0, 3.0))                    # outside the view: it follows at once
+    assert np.allclose(live.ax.get_ylim(), (-1.0, 3.0))
