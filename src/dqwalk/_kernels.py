@@ -5,15 +5,116 @@ Numeric only (float arrays); the number types call these after their type dispat
 """
 from __future__ import annotations
 
+import os
+import threading
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
 from ._validate import UNIT_ATOL
 
-__all__ = ["CHUNK", "thin_matmul", "rotate_by_matrix", "rotate_rows", "hemisphere_signs", "dq_unit_error", "normalise_dq_rows",
-           "nonfinite_error"]
+__all__ = ["CHUNK", "PARALLEL_MIN", "thread_count", "thin_matmul", "rotate_by_matrix", "rotate_rows",
+           "hemisphere_signs", "dq_unit_error", "normalise_dq_rows", "nonfinite_error"]
 
 #: Rows per chunk of the batch loops: the temporaries of one chunk stay in the CPU cache.
 CHUNK = 8192
+
+#: Rows from which the rotation kernels split their chunks over threads (below, a thread hand-off costs more
+#: than it saves).
+PARALLEL_MIN = 1 << 17
+
+#: The environment variables whose value, when set, is the user's thread limit (the BLAS ones: a user who asks
+#: BLAS for one thread gets one thread here too).
+THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+#: Threads used when no limit is set, at most (more adds hand-offs and memory traffic, not speed, for these
+#: memory-bound loops).
+MAX_THREADS = 4
+
+_WORKERS: int | None = None   # threads per call (the caller included), decided at first use
+_POOL: ThreadPoolExecutor | None = None
+_POOL_LOCK = threading.Lock()
+
+
+def thread_count(environ=os.environ) -> int:
+    """Threads a large rotation uses (the calling thread included): the smallest user limit among
+    :data:`THREAD_VARS` that is set to a positive integer (``OMP_NUM_THREADS=4,2`` counts as 4), else the CPUs
+    this process may run on, at most :data:`MAX_THREADS`; never more than those CPUs.
+
+    >>> thread_count({"OPENBLAS_NUM_THREADS": "1"})
+    1
+    """
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    limits = []
+    for var in THREAD_VARS:
+        try:
+            limits.append(int(str(environ.get(var, "")).split(",")[0]))
+        except ValueError:
+            continue
+    limits = [n for n in limits if n > 0]
+    return max(1, min(min(limits), cpus) if limits else min(cpus, MAX_THREADS))
+
+
+def _name_thread():
+    """Name this OS thread "dqwalk-kernel" (seen in ``top -H`` and /proc/<pid>/task/*/comm; Linux only)."""
+    try:
+        import ctypes
+        ctypes.CDLL(None).prctl(15, b"dqwalk-kernel", 0, 0, 0)  # PR_SET_NAME
+    except (OSError, AttributeError):
+        pass
+
+
+def _pool() -> tuple[ThreadPoolExecutor | None, int]:
+    """The shared pool (created at first need, one thread fewer than :func:`thread_count`: the caller works
+    too) and the thread count; (None, 1) when one thread is the limit."""
+    global _POOL, _WORKERS
+    if _WORKERS is None:
+        _WORKERS = thread_count()
+    if _WORKERS > 1 and _POOL is None:
+        with _POOL_LOCK:
+            if _POOL is None:
+                _POOL = ThreadPoolExecutor(_WORKERS - 1, thread_name_prefix="dqwalk-kernel", initializer=_name_thread)
+    return _POOL, _WORKERS
+
+
+def _forget_pool():
+    """In a forked child the parent's pool threads do not exist: start afresh."""
+    global _POOL, _POOL_LOCK
+    _POOL, _POOL_LOCK = None, threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_pool)
+
+
+def _over_chunks(n, part):
+    """Run ``part(s, e)`` over [0, n) and return the and of its flags (a tuple of bools per part).
+
+    Small n: one call. Large n (≥ :data:`PARALLEL_MIN`): split at multiples of :data:`CHUNK` into one part per
+    thread of :func:`_pool` (numpy's loops release the GIL); the caller runs the first part, then any part no
+    pool thread has started yet (the pool may be busy with another caller's parts), then waits for the rest.
+    The chunks, and so the results bit for bit, are the same either way.
+    """
+    pool, workers = _pool() if n >= PARALLEL_MIN else (None, 1)
+    if pool is None:
+        return part(0, n)
+    chunks = -(-n // CHUNK)
+    per = -(-chunks // workers) * CHUNK
+    bounds = [(s, min(s + per, n)) for s in range(0, n, per)]
+    futures = [(pool.submit(part, s, e), (s, e)) for s, e in bounds[1:]]
+    try:
+        flags = [part(*bounds[0])]
+        for f, (s, e) in futures:
+            flags.append(part(s, e) if f.cancel() else f.result())
+    except BaseException:  # e.g. KeyboardInterrupt: no pool thread may still be writing when the caller moves on
+        for f, _ in futures:
+            if not f.cancel():
+                f.exception()
+        raise
+    return tuple(all(fl) for fl in zip(*flags))
 
 
 def nonfinite_error(what) -> ValueError:
@@ -47,16 +148,27 @@ def thin_matmul(a, b):
 
 
 def rotate_by_matrix(m, v, what):
-    """v @ mᵀ for one 3×3 matrix m and vectors v (..., 3), in chunks, so the finiteness test reads hot data."""
+    """v @ mᵀ for one 3×3 matrix m and vectors v (..., 3), in chunks, so the finiteness test reads hot data;
+    a large v's chunks are shared among a few threads (:func:`_over_chunks`), not handed to BLAS.
+
+    >>> rotate_by_matrix(np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]]), np.array([[1.0, 2, 3]]), "v")
+    array([[-2.,  1.,  3.]])
+    """
     flat = v.reshape(-1, 3)
     mt = _no_blas(np.asarray(m, dtype=float).T)
     out = np.empty(flat.shape)
-    ok = True
-    with np.errstate(invalid="ignore", over="ignore"):  # a non-finite input is reported below, not warned about
-        for s in range(0, flat.shape[0], CHUNK):
-            o = out[s:s + CHUNK]
-            np.matmul(flat[s:s + CHUNK], mt, out=o)
-            ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
+
+    def part(start, stop):
+        ok = True
+        with np.errstate(invalid="ignore", over="ignore"):  # a non-finite input is reported below, not warned about
+            for s in range(start, stop, CHUNK):
+                e = min(s + CHUNK, stop)
+                o = out[s:e]
+                np.matmul(flat[s:e], mt, out=o)
+                ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
+        return (ok,)
+
+    ok, = _over_chunks(flat.shape[0], part)
     if not ok and not np.isfinite(out).all():
         raise nonfinite_error(what)
     return out.reshape(v.shape)
@@ -94,7 +206,8 @@ def rotate_rows(q, d, v, what, check):
 
     q = (w, x, y, z) and d are component arrays that broadcast against v[..., 0]; ``check()`` raises the
     error for a non-unit input. When no broadcasting is needed the work, the unit test included, is done in
-    cache-sized chunks (as fast as scipy's compiled loop); otherwise by the same formula on whole arrays.
+    cache-sized chunks (as fast as scipy's compiled loop), a large batch's chunks shared among a few threads
+    (:func:`_over_chunks`); otherwise by the same formula on whole arrays.
     """
     comps = [np.asarray(c, dtype=float) for c in (q if d is None else (*q, *d))]
     try:
@@ -108,15 +221,20 @@ def rotate_rows(q, d, v, what, check):
         flat = [c.reshape(n) if c.ndim else np.broadcast_to(c, (n,)) for c in comps]
         vf = v.reshape(n, 3)
         out = np.empty((n, 3))
-        ok = unit = True
-        with np.errstate(invalid="ignore", over="ignore"):  # non-finite input is reported below, not warned about
-            for s in range(0, n, CHUNK):
-                e = min(s + CHUNK, n)
-                o = out[s:e]
-                c = [f[s:e] for f in flat]
-                unit = unit and _unit_chunk(c)
-                _sandwich(c, vf[s:e, 0], vf[s:e, 1], vf[s:e, 2], o)
-                ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
+
+        def part(start, stop):
+            ok = unit = True
+            with np.errstate(invalid="ignore", over="ignore"):  # non-finite input is reported below, not warned about
+                for s in range(start, stop, CHUNK):
+                    e = min(s + CHUNK, stop)
+                    o = out[s:e]
+                    c = [f[s:e] for f in flat]
+                    unit = unit and _unit_chunk(c)
+                    _sandwich(c, vf[s:e, 0], vf[s:e, 1], vf[s:e, 2], o)
+                    ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
+            return unit, ok
+
+        unit, ok = _over_chunks(n, part)
         if not unit:
             check()  # raises with the full message
         out = out.reshape(shape + (3,))

@@ -1,0 +1,207 @@
+"""The shared array kernels (dqwalk._kernels): the threaded path of the rotation kernels gives the single-threaded
+result bit for bit and the same errors, is safe to call from several threads at once, honours the user's thread
+limit, and stays off for small inputs."""
+import os
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+from dqwalk import DualQuaternion, Quaternion
+from dqwalk import _kernels as K
+
+# not a multiple of CHUNK, so the last part and the last chunk are short; above PARALLEL_MIN so the pool is used
+N = 2 * K.PARALLEL_MIN + 1234
+
+
+@pytest.fixture
+def threads(monkeypatch):
+    """``threads(n)`` makes the kernels use n threads (a fresh pool of n − 1 workers, made at first need),
+    whatever the environment says; each pool made is shut down when the next is asked for and at the end."""
+    original = K._POOL
+
+    def drop():
+        if K._POOL is not None and K._POOL is not original:
+            K._POOL.shutdown(wait=True)
+
+    def use(n):
+        drop()
+        monkeypatch.setattr(K, "_WORKERS", n)
+        monkeypatch.setattr(K, "_POOL", None)
+
+    yield use
+    drop()
+
+
+def _poses(rng, n):
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return Quaternion.from_array(q), rng.normal(size=(n, 3)), rng.normal(size=(n, 3)) * 10
+
+
+def _all_paths(Q, t, v):
+    """Every kernel the number types route through: one quaternion (3×3 matrix), a batch (rows), one DQ, a batch
+    of DQs."""
+    D = DualQuaternion.from_rotation_translation(Q, t)
+    return {"one quaternion": Q[0].rotate(v), "quaternion rows": Q.rotate(v),
+            "one dual quaternion": D[0].apply(v), "dual quaternion rows": D.apply(v)}
+
+
+def _pool_was_used():
+    return K._POOL is not None and any(t.name.startswith("dqwalk-kernel") for t in threading.enumerate())
+
+
+def test_threaded_results_are_bit_identical_to_one_thread(rng, threads):
+    Q, v, t = _poses(rng, N)
+    threads(1)
+    one = _all_paths(Q, t, v)
+    assert K._POOL is None
+    for n in (2, 3, 4):
+        threads(n)
+        many = _all_paths(Q, t, v)
+        assert _pool_was_used()
+        for path in one:
+            assert many[path].tobytes() == one[path].tobytes(), (n, path)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_nonfinite_in_the_last_chunk_raises_the_same_error(rng, threads, bad):
+    Q, v, t = _poses(rng, N)
+    v[-1, 2] = bad  # the very last row: the last chunk of the last part (run on a pool thread or stolen back)
+    D = DualQuaternion.from_rotation_translation(Q, t)
+    calls = {"one quaternion": lambda: Q[0].rotate(v), "quaternion rows": lambda: Q.rotate(v),
+             "one dual quaternion": lambda: D[0].apply(v), "dual quaternion rows": lambda: D.apply(v)}
+    messages = {}
+    for n in (1, 2, 3):
+        threads(n)
+        for path, call in calls.items():
+            with pytest.raises(ValueError, match="expected finite components, got NaN or infinity") as err:
+                call()
+            messages.setdefault(path, str(err.value))
+            assert str(err.value) == messages[path], (n, path)
+
+
+def test_a_chunk_sum_that_overflows_is_rechecked_alike(threads):
+    """Finite rows whose chunk sum overflows take the slow re-check (finite: no error), on every thread count."""
+    v = np.ones((N, 3))
+    v[-100:] = 1e307
+    threads(1)
+    one = Quaternion(1.0, 0.0, 0.0, 0.0).rotate(v)
+    assert np.isfinite(one).all() and one.tobytes() == v.tobytes()
+    threads(3)
+    assert Quaternion(1.0, 0.0, 0.0, 0.0).rotate(v).tobytes() == one.tobytes()
+
+
+def test_non_unit_quaternion_in_the_last_chunk_raises_the_same_error(rng, threads):
+    Q, v, t = _poses(rng, N)
+    q = Q.to_array()
+    q[-1] *= 1.5
+    bad = Quaternion.from_array(q)
+    messages = []
+    for n in (1, 3):
+        threads(n)
+        with pytest.raises(ValueError) as err:
+            bad.rotate(v)
+        messages.append(str(err.value))
+    assert messages[0] == messages[1]
+    assert "unit" in messages[0]
+
+
+def test_no_pool_for_small_inputs(rng, threads):
+    Q, v, t = _poses(rng, K.PARALLEL_MIN - 1)
+    threads(4)
+    _all_paths(Q, t, v)
+    assert K._POOL is None
+
+
+def test_many_callers_at_once(rng, threads):
+    """Live widgets render on worker threads: concurrent calls share the pool and each gets its own answer."""
+    Q, v, t = _poses(rng, N)
+    threads(1)
+    expected = [Q[0].rotate(v * (k + 1)) for k in range(6)]
+    expected_rows = Q.rotate(v)
+    threads(2)
+    results, errors = {}, []
+    start = threading.Barrier(6)
+
+    def work(k):
+        try:
+            start.wait()
+            for _ in range(3):
+                results[k] = (Q[0].rotate(v * (k + 1)), Q.rotate(v))
+        except Exception as exc:  # reported by the main thread
+            errors.append(exc)
+
+    workers = [threading.Thread(target=work, args=(k,)) for k in range(6)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join(timeout=120)
+    assert not errors and not any(w.is_alive() for w in workers)
+    for k in range(6):
+        assert results[k][0].tobytes() == expected[k].tobytes()
+        assert results[k][1].tobytes() == expected_rows.tobytes()
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+def test_a_forked_child_makes_its_own_pool(rng, threads):
+    """The parent's pool threads do not exist in a forked child: the child makes its own pool (it neither waits
+    on the parent's threads nor falls back to one thread for good)."""
+    import warnings
+    Q, v, t = _poses(rng, N)
+    threads(2)
+    expected = Q[0].rotate(v)
+    assert _pool_was_used()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)  # "multi-threaded process fork()": exactly the point
+        pid = os.fork()
+    if pid == 0:  # the child: exit 0 only when its result is right
+        try:
+            code = 0 if Q[0].rotate(v).tobytes() == expected.tobytes() else 1
+            code = code or (0 if _pool_was_used() else 3)
+        except BaseException:
+            code = 2
+        os._exit(code)
+    import time
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            assert os.waitstatus_to_exitcode(status) == 0
+            return
+        time.sleep(0.05)
+    os.kill(pid, 9)
+    os.waitpid(pid, 0)
+    pytest.fail("the forked child hung (it waited on the parent's pool threads)")
+
+
+@pytest.mark.parametrize("env, expected", [
+    ({"OPENBLAS_NUM_THREADS": "1"}, 1),
+    ({"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "8"}, 1),   # the smallest limit wins
+    ({"MKL_NUM_THREADS": "1"}, 1),
+    ({"OPENBLAS_NUM_THREADS": "0"}, None),                        # not a limit: the default
+    ({"OMP_NUM_THREADS": "lots"}, None),
+    ({}, None),
+])
+def test_thread_count_follows_the_users_limit(env, expected):
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    default = min(cpus, K.MAX_THREADS)
+    assert K.thread_count(env) == (default if expected is None else expected)
+
+
+def test_thread_count_never_exceeds_the_cpus():
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    assert K.thread_count({"OMP_NUM_THREADS": "64,2"}) == cpus
+
+
+def test_the_process_limit_is_read_once_from_the_environment():
+    """This test process's own setting decides (the benchmark's one-thread run stays single-threaded)."""
+    import subprocess
+    code = ("from dqwalk import _kernels as K, Quaternion; import numpy as np; "
+            "Quaternion(1.0, 0, 0, 0).rotate(np.ones((K.PARALLEL_MIN, 3))); print(K._WORKERS, K._POOL is None)")
+    env = {k: v for k, v in os.environ.items() if k not in K.THREAD_VARS}
+    env["OPENBLAS_NUM_THREADS"] = "1"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["1", "True"]
