@@ -59,7 +59,7 @@ def test_0_3_tells_slerp_from_swapped_weights():
 def test_nan_is_not_a_rotation():
     assert ch00.check_rotation_number(lambda t: complex("nan")).status == "failed"
     r = ch00.check_blend(lambda a, b, w: float("nan"))
-    assert r.status == "failed" and "not a finite number" in r.message
+    assert r.status == "failed" and "not finite" in r.message
 
 
 def test_0_1_hints_both_unit_slips():

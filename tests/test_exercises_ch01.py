@@ -47,7 +47,7 @@ def test_1_3_rotate_about():
     assert ch01.check_rotate_about(lambda p, c, t: cmath.exp(1j * t) * p + c).status == "failed"
     assert ch01.check_rotate_about(lambda p, c, t: cmath.exp(1j * t) * (p - c)).status == "failed"
     r = ch01.check_rotate_about(lambda p, c, t: complex("nan"))                   # issue 15: NaN is not right
-    assert r.status == "failed" and "not a finite number" in r.message
+    assert r.status == "failed" and "not finite" in r.message
     r = ch01.check_rotate_about(lambda p, c, t: (1.0, 2.0))
     assert r.status == "failed" and "expected a complex number" in r.message and "raised" not in r.message
 

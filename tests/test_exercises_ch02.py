@@ -19,7 +19,7 @@ def test_2_1_invert():
     r = ch02.check_invert(lambda R, t: np.eye(len(t) + 1))               # a matrix, not a pair
     assert r.status == "failed" and "expected a pair" in r.message
     r = ch02.check_invert(lambda R, t: (R.T, [float("nan")] * len(t)))
-    assert r.status == "failed" and "not a finite number" in r.message
+    assert r.status == "failed" and "not finite" in r.message
 
 
 def test_2_2_swap_order():

@@ -1,4 +1,4 @@
-"""The live widgets' machinery (``dqwalk.widgets._base``): the frame encoders give pictures a browser decodes
+"""The live widgets' machinery (``dqwalk.widgets``): the frame encoders give pictures a browser decodes
 to exactly the canvas's pixels."""
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from dqwalk.widgets._base import png_rgb
+from dqwalk.widgets import png_rgb
 
 
 def test_png_rgb_decodes_to_the_same_pixels(rng):
@@ -46,7 +46,7 @@ def test_live_frames_decode_to_the_canvas(monkeypatch):
 
 
 def test_live_limits_are_sticky_and_twins_exact():
-    from dqwalk.widgets._base import Scene
+    from dqwalk.widgets import Scene
 
     class Plain(Scene):
         def build(self):

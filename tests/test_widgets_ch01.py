@@ -5,7 +5,7 @@ import pytest
 
 from dqwalk.twins import FrameStrip
 from dqwalk.widgets import ch01
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_compute_angles_add_lengths_multiply_orders_agree():

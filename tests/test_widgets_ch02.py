@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from dqwalk.widgets import ch02
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_orders_same_rotation_translation_R_t():

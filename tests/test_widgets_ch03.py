@@ -3,7 +3,7 @@ import pytest
 
 from dqwalk.shapes import paper_plane_3d
 from dqwalk.widgets import ch03
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_gimbal_lock_at_pitch_90_only():

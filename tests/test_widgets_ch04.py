@@ -4,7 +4,7 @@ import pytest
 import sympy as sp
 
 from dqwalk.widgets import ch04
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 @pytest.mark.parametrize("name, sym", [

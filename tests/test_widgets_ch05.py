@@ -5,7 +5,7 @@ import pytest
 from dqwalk import DualComplex
 from dqwalk.blend import dual_complex_blend
 from dqwalk.widgets import ch05
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_compose_product_is_sequential_application():

@@ -6,7 +6,7 @@ import pytest
 matplotlib.use("Agg")
 
 from dqwalk.deform import Handle, deform_points  # noqa: E402
-from dqwalk.widgets import _base  # noqa: E402
+from dqwalk.widgets import new_figure  # noqa: E402
 from dqwalk.widgets.ch06 import (DEFAULTS, HANDLE_NAMES, PhotoMesh, compute_deformation,  # noqa: E402
                                  deformation_demo, deformation_twin, draw_deformation, handles_from_params, photo)
 
@@ -42,7 +42,7 @@ def test_compute_at_rest_is_the_identity():
 def test_draw_shows_the_photo_deformed():
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     s = compute_deformation(head_angle=45.0, head_tx=30.0)
-    fig = draw_deformation(s, _base.new_figure((9, 5)))
+    fig = draw_deformation(s, new_figure((9, 5)))
     axes = fig.axes
     assert len(axes) == 2
     FigureCanvasAgg(fig).draw()

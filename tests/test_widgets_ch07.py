@@ -4,7 +4,7 @@ import pytest
 
 from dqwalk import DualQuaternion
 from dqwalk.widgets import ch07
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_compute_screw_round_trip():

@@ -5,7 +5,7 @@ import pytest
 from dqwalk import interpolate as I
 from dqwalk.figures import ch08 as F
 from dqwalk.widgets import ch08
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_compute_sword_values():

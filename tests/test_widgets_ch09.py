@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from dqwalk.widgets import ch09
-from dqwalk.widgets._base import new_figure
+from dqwalk.widgets import new_figure
 
 
 def test_widget_arm_size_and_cache():

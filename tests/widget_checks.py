@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from dqwalk.twins import FrameStrip
-from dqwalk.widgets._base import Result
+from dqwalk.widgets import Result
 
 
 def first_control(box):

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ._core import Wrong, exercise
+from .answers import as_complex, short
 
 __all__ = ["check_rotation_number", "check_levels", "check_blend", "check_formula_levels", "LEVELS", "FORMULAS"]
 
@@ -66,76 +67,12 @@ _WHY = {
 }
 
 
-def _fmt(x) -> str:
-    """A short printable form of a number, a complex number or an array: 0.7071, 0.7071+0.7071j, (0.5, 1).
-    Rounding noise below 1e-9 prints as 0 (cos(π/2) is 0 to the reader, not 6.123e-17)."""
-    def r(v):
-        v = float(v)
-        return 0.0 if abs(v) < 1e-9 else v
-    if isinstance(x, (complex, np.complexfloating)):
-        return f"{complex(r(x.real), r(x.imag)):.4g}"
-    if isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool):
-        return f"{r(x):.4g}"
-    a = np.asarray(x)
-    if a.ndim == 0:
-        return _fmt(a.item())
-    return "(" + ", ".join(_fmt(v) for v in a) + ")"
-
-
-def _a_plus_bi(a, b) -> str:
-    """a + bi written as a reader would: 1 − 7i, not 1 + -7i."""
-    return f"{_fmt(a)} {'−' if b < 0 else '+'} {_fmt(abs(b))}i"
-
-
-def _array(got, what, shape, fix=""):
-    """``got`` as a finite float array of ``shape``, or :class:`Wrong` saying what came instead (never a bare
-    numpy error: converting the reader's answer is the checker's job)."""
-    if got is None:
-        raise Wrong(f"{what}: got None — did the function forget to `return` its result?")
-    if isinstance(got, (str, bytes, dict, set)):
-        raise Wrong(f"{what}: expected an array of shape {shape}, got {type(got).__name__} {got!r}" +
-                    (f" — {fix}" if fix else ""))
-    try:
-        a = np.asarray(got, dtype=float)
-    except (TypeError, ValueError):
-        try:
-            np.asarray(got, dtype=complex)
-            kind = "complex numbers: return the real coordinates"
-        except (TypeError, ValueError):
-            kind = f"a {type(got).__name__} that is not an array of numbers"
-        raise Wrong(f"{what}: expected an array of shape {shape} of real numbers, got {kind}" +
-                    (f" — {fix}" if fix else "")) from None
-    if a.shape != tuple(shape):
-        raise Wrong(f"{what}: expected shape {tuple(shape)}, got shape {a.shape}" + (f" — {fix}" if fix else ""))
-    if not np.all(np.isfinite(a)):
-        raise Wrong(f"{what} contains {_fmt(a[~np.isfinite(a)][0])}: not a finite number — is something divided "
-                    "by zero?")
-    return a
-
-
-def _complex(got, what, fix):
-    """``got`` as a Python complex, or :class:`Wrong` saying what came instead."""
-    if got is None:
-        raise Wrong(f"{what}: got None — did the function forget to `return` its result?")
-    if (isinstance(got, (complex, int, float, np.number)) and not isinstance(got, bool)) or \
-            (isinstance(got, np.ndarray) and got.shape == () and np.issubdtype(got.dtype, np.number)):
-        z = complex(got)
-        if not cmath.isfinite(z):
-            raise Wrong(f"{what} is {_fmt(z)}: not a finite number — is something divided by zero?")
-        return z
-    if isinstance(got, np.ndarray):
-        raise Wrong(f"{what}: expected a complex number, got an array of shape {got.shape} — {fix}")
-    shown = f"({', '.join(_fmt(v) if isinstance(v, (int, float, complex)) else repr(v) for v in got)})" \
-        if isinstance(got, (tuple, list)) else repr(got)
-    raise Wrong(f"{what}: expected a complex number, got {type(got).__name__} {shown} — {fix}")
-
-
 @exercise("0.1", "A rotation as a number")
 def check_rotation_number(rotation):
     """``rotation(theta)`` must return the complex number that turns the plane by theta radians
     counter-clockwise, and multiplying two of them must compose the rotations."""
     def rot(theta):
-        return _complex(rotation(theta), f"rotation({theta})",
+        return as_complex(rotation(theta), f"rotation({theta})",
                         "one number cos θ + i sin θ, e.g. complex(math.cos(theta), math.sin(theta))")
 
     for theta in (0.3, 1.2, -2.0, math.pi / 2):
@@ -157,7 +94,7 @@ def check_rotation_number(rotation):
                         "turns by its whole angle")
             elif abs(abs(z) - 1) > 1e-9:
                 hint = f" — its length is {abs(z):.4f}; a rotation has length 1"
-            raise Wrong(f"rotation({theta:g}) should turn 1 to cos θ + i sin θ = {_fmt(want)}, got {_fmt(z)}{hint}")
+            raise Wrong(f"rotation({theta:g}) should turn 1 to cos θ + i sin θ = {short(want)}, got {short(z)}{hint}")
     a, b = rot(0.4), rot(0.9)
     if not abs(a * b - rot(1.3)) <= 1e-9:
         raise Wrong("rotation(0.4) * rotation(0.9) should equal rotation(1.3): product = composition")
@@ -201,7 +138,7 @@ def check_blend(blend):
     so that it is again a rotation; w = 0 gives z0, w = 1 gives z1."""
     z0, z1 = cmath.exp(0.2j), cmath.exp(1.4j)
     for w in (0.0, 0.25, 0.5, 1.0):
-        got = _complex(blend(z0, z1, w), f"blend(e^0.2i, e^1.4i, {w})",
+        got = as_complex(blend(z0, z1, w), f"blend(e^0.2i, e^1.4i, {w})",
                        "the blend of two rotations is again one complex number")
         want = (1 - w) * z0 + w * z1
         want /= abs(want)
@@ -219,4 +156,4 @@ def check_blend(blend):
                         "sum (1 − w) z0 + w z1, then normalised")
             else:
                 hint = "the normalised linear sum (1 − w) z0 + w z1"
-            raise Wrong(f"blend(e^0.2i, e^1.4i, {w}) should be {_fmt(want)}, got {_fmt(got)} ({hint})")
+            raise Wrong(f"blend(e^0.2i, e^1.4i, {w}) should be {short(want)}, got {short(got)} ({hint})")

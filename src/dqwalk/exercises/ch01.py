@@ -6,7 +6,7 @@ import cmath
 import numpy as np
 
 from ._core import Wrong, exercise
-from .ch00 import _a_plus_bi, _array, _complex, _fmt
+from .answers import a_plus_bi, as_array, as_complex, short
 
 __all__ = ["check_multiply", "check_rotation_matrix", "check_rotate_about", "check_fixed_point", "check_undo"]
 
@@ -21,7 +21,7 @@ def _pair(got, what):
     if got is None:
         raise Wrong(f"{what}: got None — did the function forget to `return` its result?")
     if isinstance(got, (complex, np.complexfloating)):
-        raise Wrong(f"{what} returned the complex number {_fmt(got)}: return the pair (real part, imaginary part), "
+        raise Wrong(f"{what} returned the complex number {short(got)}: return the pair (real part, imaginary part), "
                     "computed with real arithmetic and i² = −1 — Python's complex type does that work for you")
     if isinstance(got, (str, bytes, dict, set)) or got is None or np.ndim(got) != 1 or len(got) != 2:
         raise Wrong(f"{what}: expected a pair (real part, imaginary part), got {type(got).__name__} {got!r}")
@@ -31,7 +31,7 @@ def _pair(got, what):
             raise Wrong(f"{what}: expected two real numbers, got {type(v).__name__} {v!r} in the pair")
         out.append(float(v))
     if not all(np.isfinite(out)):
-        raise Wrong(f"{what} returned ({_fmt(out[0])}, {_fmt(out[1])}): not finite numbers")
+        raise Wrong(f"{what} returned ({short(out[0])}, {short(out[1])}): not finite numbers")
     return tuple(out)
 
 
@@ -54,15 +54,15 @@ def check_multiply(multiply):
                 hint = " — the imaginary part is a·d + b·c: both cross terms a·di and bi·c count with +"
             elif abs(got[0] - a * c) <= 1e-9 and abs(got[1] - b * d) <= 1e-9:
                 hint = " — complex numbers do not multiply part by part: expand (a + bi)(c + di), four terms"
-            raise Wrong(f"({_a_plus_bi(a, b)})({_a_plus_bi(c, d)}) = {_a_plus_bi(want.real, want.imag)}, "
-                        f"got {_a_plus_bi(*got)}{hint}")
+            raise Wrong(f"({a_plus_bi(a, b)})({a_plus_bi(c, d)}) = {a_plus_bi(want.real, want.imag)}, "
+                        f"got {a_plus_bi(*got)}{hint}")
 
 
 @exercise("1.2", "The rotation matrix of e^(iθ)")
 def check_rotation_matrix(rotation_matrix):
     """``rotation_matrix(theta)`` returns the 2×2 matrix M with M (x, y) = the point of e^(iθ)(x + iy)."""
     for theta in (0.5, 2.0, -1.1):
-        M = _array(rotation_matrix(theta), f"rotation_matrix({theta:g})", (2, 2), "a list of two rows, or a 2×2 array")
+        M = as_array(rotation_matrix(theta), f"rotation_matrix({theta:g})", (2, 2), "a list of two rows, or a 2×2 array")
         p = np.array([1.0, 2.0])
         z = cmath.exp(1j * theta) * complex(*p)
         if not np.allclose(M @ p, [z.real, z.imag], atol=1e-9):
@@ -77,7 +77,7 @@ def check_rotation_matrix(rotation_matrix):
                 extra = " — cos and sin are swapped: the image of 1 is (cos θ, sin θ), the first column"
             else:
                 extra = " — its columns are the images of 1 and of i: e^{iθ}·1 and e^{iθ}·i"
-            raise Wrong(f"theta = {theta:g}: M @ (1, 2) = {_fmt(M @ p)}, expected {_fmt([z.real, z.imag])}{extra}")
+            raise Wrong(f"theta = {theta:g}: M @ (1, 2) = {short(M @ p)}, expected {short([z.real, z.imag])}{extra}")
 
 
 @exercise("1.3", "Rotate about a point")
@@ -85,8 +85,8 @@ def check_rotate_about(rotate_about):
     """``rotate_about(p, c, theta)`` turns the point p (a complex number) by theta about the centre c."""
     cases = [(3 - 2j, -1 + 0.5j, 0.7), (2 + 1j, 1 + 1j, np.pi / 2), (0j, 1 + 0j, np.pi)]
     for p, c, th in cases:
-        what = f"rotate_about({_fmt(p)}, {_fmt(c)}, {th:.4g})"
-        got = _complex(rotate_about(p, c, th), what, "the turned point, as one complex number")
+        what = f"rotate_about({short(p)}, {short(c)}, {th:.4g})"
+        got = as_complex(rotate_about(p, c, th), what, "the turned point, as one complex number")
         want = c + cmath.exp(1j * th) * (p - c)
         if not abs(got - want) <= 1e-9:
             e = cmath.exp(1j * th)
@@ -99,10 +99,10 @@ def check_rotate_about(rotate_about):
                      (c + e * (p + c), "the sign: move c to the origin with p − c"),
                      (-c + e * (p + c), "the signs: p − c moves c to the origin, + c moves it back")]
             hint = next((f" — {h}" for w, h in slips if abs(got - w) <= 1e-9), "")
-            raise Wrong(f"{what} should be {_fmt(want)}, got {_fmt(got)}{hint}")
-    got = _complex(rotate_about(1 + 1j, 1 + 1j, 2.0), "rotate_about(1+1j, 1+1j, 2)", "one complex number")
+            raise Wrong(f"{what} should be {short(want)}, got {short(got)}{hint}")
+    got = as_complex(rotate_about(1 + 1j, 1 + 1j, 2.0), "rotate_about(1+1j, 1+1j, 2)", "one complex number")
     if not abs(got - (1 + 1j)) <= 1e-9:
-        raise Wrong(f"the centre must stay where it is: rotate_about(1+1j, 1+1j, 2) gave {_fmt(got)}")
+        raise Wrong(f"the centre must stay where it is: rotate_about(1+1j, 1+1j, 2) gave {short(got)}")
 
 
 def _motions():
@@ -117,7 +117,7 @@ def check_fixed_point(fixed_point):
     for a, t in _motions():
         def motion(z, a=a, t=t):
             return a * z + t
-        got = _complex(fixed_point(motion), "fixed_point(motion)", "the centre, as one complex number")
+        got = as_complex(fixed_point(motion), "fixed_point(motion)", "the centre, as one complex number")
         want = t / (1 - a)
         if not abs(got - want) <= 1e-9:
             moved = motion(got)
@@ -132,8 +132,8 @@ def check_fixed_point(fixed_point):
                 hint = " — motion(1) is a + t, not a: subtract motion(0) to get the turn a = e^{iθ}"
             elif abs(got - t / (1 - a.conjugate())) <= 1e-9:
                 hint = " — that is the centre of the turn the other way (ā instead of a)"
-            raise Wrong(f"for the motion z ↦ ({_fmt(a)})·z + ({_fmt(t)}) the centre is {_fmt(want)}; your point "
-                        f"{_fmt(got)} is moved to {_fmt(moved)}{hint}")
+            raise Wrong(f"for the motion z ↦ ({short(a)})·z + ({short(t)}) the centre is {short(want)}; your point "
+                        f"{short(got)} is moved to {short(moved)}{hint}")
 
 
 @exercise("1.5", "Undo a motion")
@@ -142,12 +142,12 @@ def check_undo(undo):
     for a, t in _motions() + [(1 + 0j, 2 - 1j)]:
         got = undo(a, t)
         if got is None:
-            raise Wrong(f"undo({_fmt(a)}, {_fmt(t)}): got None — did the function forget to `return` its result?")
+            raise Wrong(f"undo({short(a)}, {short(t)}): got None — did the function forget to `return` its result?")
         if isinstance(got, (str, bytes)) or np.ndim(got) != 1 or len(got) != 2:
-            raise Wrong(f"undo({_fmt(a)}, {_fmt(t)}): expected a pair (a2, t2) of complex numbers, "
+            raise Wrong(f"undo({short(a)}, {short(t)}): expected a pair (a2, t2) of complex numbers, "
                         f"got {type(got).__name__} {got!r}")
-        a2 = _complex(got[0], f"undo({_fmt(a)}, {_fmt(t)})[0]", "a2, one complex number")
-        t2 = _complex(got[1], f"undo({_fmt(a)}, {_fmt(t)})[1]", "t2, one complex number")
+        a2 = as_complex(got[0], f"undo({short(a)}, {short(t)})[0]", "a2, one complex number")
+        t2 = as_complex(got[1], f"undo({short(a)}, {short(t)})[1]", "t2, one complex number")
         want_a, want_t = a.conjugate(), -a.conjugate() * t
         z = 0.7 - 1.3j
         back = a2 * (a * z + t) + t2
@@ -165,5 +165,5 @@ def check_undo(undo):
                 hint = " — the pair is in the order (a2, t2): the turn first, then the translation"
             elif abs(a2 + a) <= 1e-9:
                 hint = " — −a is a half turn more, not the turn back; the turn back is ā"
-            raise Wrong(f"undo({_fmt(a)}, {_fmt(t)}) gave ({_fmt(a2)}, {_fmt(t2)}): doing the motion and then "
-                        f"yours sends {_fmt(z)} to {_fmt(back)}, not back to itself{hint}")
+            raise Wrong(f"undo({short(a)}, {short(t)}) gave ({short(a2)}, {short(t2)}): doing the motion and then "
+                        f"yours sends {short(z)} to {short(back)}, not back to itself{hint}")

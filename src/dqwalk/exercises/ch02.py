@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from ._core import Wrong, exercise
-from .ch00 import _array, _fmt
+from .answers import as_array, short
 
 __all__ = ["check_invert", "check_swap_order", "check_rodrigues", "check_hinge"]
 
@@ -46,8 +46,8 @@ def check_invert(invert):
             extra = (" — return the pair (R2, t2), not the homogeneous matrix" if isinstance(got, np.ndarray)
                      and got.shape == (n + 1, n + 1) else "")
             raise Wrong(f"{what}: expected a pair (R2, t2), got {type(got).__name__}{shape}{extra}")
-        R2 = _array(got[0], f"{what}: R2", (n, n))
-        t2 = _array(got[1], f"{what}: t2", (n,))
+        R2 = as_array(got[0], f"{what}: R2", (n, n))
+        t2 = as_array(got[1], f"{what}: t2", (n,))
         xs = _rng.normal(size=(4, n))
         backs = (xs @ R.T + t) @ R2.T + t2
         bad = int(np.argmax(np.abs(backs - xs).max(axis=1)))
@@ -65,7 +65,7 @@ def check_invert(invert):
                 hint = " — t2 must cancel R2 t: R2 t + t2 = 0"
             elif np.allclose(R2, R):
                 hint = " — R2 = R turns further; the inverse of a rotation matrix is its transpose"
-            raise Wrong(f"{what}: doing x ↦ R x + t and then yours sends x = {_fmt(x)} to {_fmt(back)}, "
+            raise Wrong(f"{what}: doing x ↦ R x + t and then yours sends x = {short(x)} to {short(back)}, "
                         f"not back to x{hint}")
         if not np.allclose(R2 @ R2.T, np.eye(n), atol=1e-9):
             raise Wrong(f"{what}: R2 is not a rotation matrix (R2 R2ᵀ ≠ I)")
@@ -78,8 +78,8 @@ def check_swap_order(swap_order):
     for theta, t in ((0.8, [0.5, -2.0]), (math.pi / 2, [1.0, 0.0]), (-2.5, [3.0, 1.0])):
         t = np.asarray(t)
         want = _rot2(theta) @ t
-        what = f"swap_order({theta:.4g}, {_fmt(t)})"
-        got = _array(swap_order(theta, t), what, (2,), "t′ is one 2D vector")
+        what = f"swap_order({theta:.4g}, {short(t)})"
+        got = as_array(swap_order(theta, t), what, (2,), "t′ is one 2D vector")
         if not np.allclose(got, want):
             hint = ""
             if np.allclose(got, _rot2(theta).T @ t):
@@ -91,7 +91,7 @@ def check_swap_order(swap_order):
                 hint = " — the sign: t′ is t turned by θ, not its opposite"
             elif np.allclose(got, _rot2(np.radians(theta)) @ t):
                 hint = " — theta is in radians: do not convert it with math.radians"
-            raise Wrong(f"{what} should be {_fmt(want)}, got {_fmt(got)}{hint}")
+            raise Wrong(f"{what} should be {short(want)}, got {short(got)}{hint}")
 
 
 @exercise("2.3", "Rodrigues' formula")
@@ -101,8 +101,8 @@ def check_rodrigues(rodrigues):
         u = np.asarray(axis) / np.linalg.norm(axis)
         K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
         want = np.eye(3) + math.sin(theta) * K + (1 - math.cos(theta)) * K @ K
-        what = f"rodrigues({_fmt(axis)}, {theta:.4g})"
-        got = _array(rodrigues(np.asarray(axis), theta), what, (3, 3))
+        what = f"rodrigues({short(axis)}, {theta:.4g})"
+        got = as_array(rodrigues(np.asarray(axis), theta), what, (3, 3))
         if not np.allclose(got, want, atol=1e-9):
             def rod(v, th):
                 k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
@@ -117,7 +117,7 @@ def check_rodrigues(rodrigues):
             elif np.allclose(got, rod(u, 2 * theta), atol=1e-9):
                 hint = " — that turns by 2θ"
             elif np.allclose(got, rod(a, theta), atol=1e-9):
-                hint = f" — normalise the axis first: |axis| = {_fmt(np.linalg.norm(a))}, and the formula needs |u| = 1"
+                hint = f" — normalise the axis first: |axis| = {short(np.linalg.norm(a))}, and the formula needs |u| = 1"
             elif np.allclose(got, rod(u, math.radians(theta)), atol=1e-9):
                 hint = " — theta is in radians: do not convert it with math.radians"
             elif np.allclose(got, np.eye(3) + math.sin(theta) * K - (1 - math.cos(theta)) * K @ K, atol=1e-9):
@@ -127,7 +127,7 @@ def check_rodrigues(rodrigues):
                 hint = " — the K² term has 1 − cos θ (it vanishes at θ = 0, where R must be I)"
             elif np.allclose(got, np.eye(3) + math.cos(theta) * K + (1 - math.sin(theta)) * K @ K, atol=1e-9):
                 hint = " — sin and cos are swapped: R = I + sin θ K + (1 − cos θ) K²"
-            raise Wrong(f"{what} should rotate (1, 0, 0) to {_fmt(want[:, 0])}, got {_fmt(got[:, 0])}{hint}")
+            raise Wrong(f"{what} should rotate (1, 0, 0) to {short(want[:, 0])}, got {short(got[:, 0])}{hint}")
 
 
 @exercise("2.4", "A hinge")
@@ -137,8 +137,8 @@ def check_hinge(hinge):
     from ..quaternion import Quaternion
     for axis, point, theta in (([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], np.pi / 2), ([1.0, 2.0, 2.0], [0.5, -1.0, 2.0], 0.9),
                                ([0.0, 1.0, 0.0], [2.0, 3.0, -1.0], -2.2)):
-        what = f"hinge({_fmt(axis)}, {_fmt(point)}, {theta:.4g})"
-        T = _array(hinge(np.asarray(axis), np.asarray(point), theta), what, (4, 4))
+        what = f"hinge({short(axis)}, {short(point)}, {theta:.4g})"
+        T = as_array(hinge(np.asarray(axis), np.asarray(point), theta), what, (4, 4))
         R = Quaternion.from_axis_angle(np.asarray(axis) / np.linalg.norm(axis), theta).to_matrix()
         c = np.asarray(point)
         want = _homogeneous(R, c - R @ c)
@@ -164,5 +164,5 @@ def check_hinge(hinge):
             elif not np.allclose(T[:3, :3].T @ T[:3, :3], np.eye(3), atol=1e-9):
                 hint = " — the 3×3 block is not a rotation (RᵀR ≠ I): is the axis normalised?"
             on_line = T @ np.append(c, 1.0)
-            raise Wrong(f"{what} should send the origin to {_fmt(want[:3, 3])}, got {_fmt((T @ np.append(x, 1))[:3])}; "
-                        f"the hinge's point {_fmt(c)} went to {_fmt(on_line[:3])}{hint}")
+            raise Wrong(f"{what} should send the origin to {short(want[:3, 3])}, got {short((T @ np.append(x, 1))[:3])}; "
+                        f"the hinge's point {short(c)} went to {short(on_line[:3])}{hint}")

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..quaternion import Quaternion, slerp
 from ._core import Wrong, exercise
+from .answers import as_array
 
 __all__ = ["check_hamilton", "check_axis_angle", "check_xm_multiply", "check_quat_from_to", "check_slerp"]
 
@@ -70,16 +71,7 @@ def _four(got, what):
     if isinstance(got, Quaternion):
         raise Wrong(f"{what}: got a dqwalk Quaternion {_fq(got)} — this exercise asks for the four numbers "
                     "(w, x, y, z) as a tuple, computed by hand from the table (not with Quaternion's product)")
-    try:
-        a = np.asarray(got, dtype=float)
-    except (TypeError, ValueError):
-        raise Wrong(f"{what}: expected four numbers (w, x, y, z), got {got!r}") from None
-    if a.shape != (4,):
-        shown = repr(got) if a.ndim == 0 else _short(got)
-        raise Wrong(f"{what}: expected four numbers (w, x, y, z), got {shown} (shape {a.shape})")
-    if not np.all(np.isfinite(a)):
-        raise Wrong(f"{what}: got {_fv(a)}, which is not finite (NaN or infinity)")
-    return a
+    return as_array(got, what, (4,), "return the four numbers (w, x, y, z)")
 
 
 def _hamilton_hint(p, q, got) -> str:

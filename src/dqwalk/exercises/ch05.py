@@ -8,6 +8,7 @@ import numpy as np
 
 from ..dual_complex import DualComplex
 from ._core import Wrong, exercise
+from .answers import as_complex
 
 __all__ = ["check_dc_product", "check_act", "check_rotate_about", "check_blend2", "check_fixed_point",
            "check_relative"]
@@ -21,12 +22,10 @@ def _complex_pairs(seed, n=5):
 def _cpair(got, what):
     try:
         r0, r1 = got
-        r0, r1 = complex(r0), complex(r1)
     except (TypeError, ValueError):
         raise Wrong(f"expected {what} as a pair of complex numbers (p0, p1), got {got!r}") from None
-    if not (cmath.isfinite(r0) and cmath.isfinite(r1)):
-        raise Wrong(f"{what}: got ({_c(r0)}, {_c(r1)}), which is not finite (NaN or infinity)")
-    return r0, r1
+    fix = "each of p0, p1 is one complex number"
+    return as_complex(r0, f"{what}: p0", fix), as_complex(r1, f"{what}: p1", fix)
 
 
 def _c(z):

@@ -9,6 +9,7 @@ from ..blend import dual_quaternion_blend
 from ..dual_quaternion import DualQuaternion
 from ..quaternion import Quaternion
 from ._core import Wrong, exercise
+from .answers import as_array
 
 __all__ = ["check_dq_blend", "check_lbs_joint_radius", "check_skin_vertex", "check_cor_vertex", "check_dqs_turn",
            "check_dqs_shader"]
@@ -23,15 +24,7 @@ def _point(answer, what="a point (x, y, z)"):
     if isinstance(answer, (Quaternion, DualQuaternion)):
         raise Wrong(f"expected {what} as 3 numbers, got a {type(answer).__name__} — read the point back out of it "
                     "(e.g. its vector part)")
-    try:
-        got = np.asarray(answer, dtype=float)
-    except (TypeError, ValueError):
-        raise Wrong(f"expected {what} as 3 numbers, got {type(answer).__name__}") from None
-    if got.shape != (3,):
-        raise Wrong(f"expected {what} of shape (3,), got shape {got.shape}")
-    if not np.all(np.isfinite(got)):
-        raise Wrong(f"your point has components that are not finite numbers: {_fmt(got)} (a division by zero?)")
-    return got
+    return as_array(answer, "your point", (3,), f"return {what} as 3 numbers")
 
 
 def _number(answer, what):
@@ -165,8 +158,7 @@ def check_skin_vertex(candidate):
             r, t = B.real, B.translation()
             arr = Q.to_array()
             signed = _signed_sum(arr, w)
-            rt = np.array([DualQuaternion(Q.real[k], Q.real[k] * Quaternion.pure(Q[k].translation()) * 0.5)
-                           .to_array() for k in range(len(w))])
+            rt = DualQuaternion(Q.real, Q.real * Quaternion.pure(Q.translation()) * 0.5).to_array()
             lbs = np.einsum("k,kij->ij", w / w.sum(), M) @ np.r_[v, 1.0]
             hint = ""
             if np.allclose(got, lbs[:3], atol=1e-9):

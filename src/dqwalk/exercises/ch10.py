@@ -8,6 +8,7 @@ from ..dual_quaternion import DualQuaternion
 from ..kinematics import joint_dq, pose_error
 from ..quaternion import Quaternion
 from ._core import Wrong, exercise
+from .answers import as_array
 
 __all__ = ["check_forward_kinematics", "check_revolute", "check_pose_error", "check_two_bone_ik", "check_joint_angle"]
 
@@ -27,16 +28,7 @@ def _as_dq(got, what):
     if isinstance(got, (list, tuple)) and any(isinstance(g, DualQuaternion) for g in got):
         raise Wrong(f"{what}: expected one DualQuaternion, got a {type(got).__name__} of {len(got)} — multiply "
                     "them into a single pose")
-    try:
-        arr = np.asarray(got, dtype=float)
-    except (TypeError, ValueError):
-        raise Wrong(f"{what}: expected a DualQuaternion (or an 8-vector), got {type(got).__name__}") from None
-    if arr.shape != (8,):
-        raise Wrong(f"{what}: expected a DualQuaternion (or an 8-vector), got {type(got).__name__} "
-                    f"of shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise Wrong(f"{what} has components that are not finite numbers: {arr.round(4)}")
-    return DualQuaternion.from_array(arr)
+    return DualQuaternion.from_array(as_array(got, what, (8,), "return a DualQuaternion (or an 8-vector)"))
 
 
 def _product(factors):
@@ -149,15 +141,7 @@ def check_pose_error(err):
         if isinstance(got, (Quaternion, Dual)):
             raise Wrong(f"expected an 8-vector (or a DualQuaternion), got a {type(got).__name__} — the error has "
                         "all 8 components: work with x.to_array() and x_d.to_array()")
-        try:
-            arr = np.asarray(got, dtype=float)
-        except (TypeError, ValueError):
-            raise Wrong(f"expected an 8-vector, got {type(got).__name__}") from None
-        if arr.shape != (8,):
-            raise Wrong(f"expected an 8-vector, got shape {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise Wrong(f"your error has components that are not finite numbers: {arr.round(4)}")
-        return arr
+        return as_array(got, "your error", (8,), "return an 8-vector (or a DualQuaternion)")
 
     cases = _pose_error_cases()
     gots = [answer(x, xd) for x, xd in cases]

@@ -101,7 +101,7 @@ def _sign_cases():
     cases.append((np.stack([z(0, (30.0, 0, 0)), z(200, (-40.0, 0, 0)), z(20, (-40.0, 0, 0))]), np.array([-1, 0, 0])))
     rng = np.random.default_rng(112)
     K = 8
-    Q = np.stack([_pose(rng).to_array() for _ in range(K)]) * rng.choice([-1.0, 1.0], size=(K, 1))
+    Q = DualQuaternion.concatenate([_pose(rng) for _ in range(K)]).to_array() * rng.choice([-1.0, 1.0], size=(K, 1))
     cases.append((Q, np.array([-1, 0, 1, 2, 0, 4, 5, 1])))
     return cases
 
@@ -170,12 +170,13 @@ def _vertex_variant(p, n, j, w, real, dual, fix=True, ref=0, norm="b0", wlast=Tr
 def _dqs_cases():
     rng = np.random.default_rng(113)
     twist = Quaternion.from_axis_angle([1, 0, 0], np.radians(200))
-    bones = np.stack([DualQuaternion.identity().to_array(),
-                      DualQuaternion.from_rotation_translation(twist, [0.0, 0.0, 0.0]).to_array(),
-                      -_pose(rng).to_array(),                          # stored as −Q: antipodal
-                      _pose(rng).to_array(),
-                      -DualQuaternion.from_rotation_translation(Quaternion.from_axis_angle([0, 1, 0], 2.0),
-                                                                [1.0, 2.0, 0.5]).to_array()])
+    bones = DualQuaternion.concatenate([
+        DualQuaternion.identity(),
+        DualQuaternion.from_rotation_translation(twist, [0.0, 0.0, 0.0]),
+        -_pose(rng),                                                   # stored as −Q: antipodal
+        _pose(rng),
+        -DualQuaternion.from_rotation_translation(Quaternion.from_axis_angle([0, 1, 0], 2.0), [1.0, 2.0, 0.5]),
+    ]).to_array()
     real, dual = pack_dual_quaternions(bones)
     cases = [(np.array([1.0, 0.2, -0.1]), np.array([0, 1, 0, 0]), np.array([0.5, 0.5, 0.0, 0.0])),
              (np.array([0.3, -0.4, 0.9]), np.array([1, 2, 4, 0]), np.array([0.4, 0.3, 0.2, 0.1])),

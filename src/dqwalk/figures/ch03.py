@@ -8,7 +8,7 @@ import numpy as np
 
 from ..quaternion import Quaternion, slerp
 from ..shapes import paper_plane_3d
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 from ..widgets.ch03 import (POSE_A, POSE_B, angular_speeds, compute_gimbal, compute_slerp, draw_gimbal,
                             draw_plane, draw_slerp, euler_quaternion)
 

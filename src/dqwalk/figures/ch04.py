@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..autodiff_examples import (finite_difference_errors, launch_angle, projectile_path, spring_damper)
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 
 __all__ = ["FIGURES", "exact_spring_derivative", "fd_study", "fd_vs_dual", "newton_aim", "STEPS"]
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from ..dual_complex import DualComplex
 from ..shapes import closed, sprite_2d
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 from ..widgets.ch05 import PHOTO_CREDIT, compute_blend, draw_photo, interpolate_both, photo
 
 __all__ = ["FIGURES", "COLLAPSE_PAIR", "collapse_study", "interpolation_collapse", "y_blend_photo",
@@ -50,20 +50,16 @@ def interpolation_collapse(study=None):
         ax.set_xticks([])
         ax.set_yticks([])
         ax.set_title(f"interpolating {name} (t = 0, ¼, ½, ¾, 1)", fontsize=9, color=colour)
-    a1 = fig.add_subplot(gs[1, 0])
-    a1.plot(ts, s["area_matrix"], color="tab:red", lw=2, label="matrices")
-    a1.plot(ts, s["area_dc"], color="tab:orange", lw=2, ls="--", label="dual complex")
-    a1.set_xlabel("t")
-    a1.set_ylabel("area / original area")
-    a1.set_ylim(-0.05, 1.1)
-    a1.legend(fontsize=8, loc="lower right")
-    a2 = fig.add_subplot(gs[1, 1])
-    a2.plot(ts, s["length_error_matrix"], color="tab:red", lw=2, label="matrices")
-    a2.plot(ts, s["length_error_dc"], color="tab:orange", lw=2, ls="--", label="dual complex")
-    a2.set_xlabel("t")
-    a2.set_ylabel("max relative edge-length error")
-    a2.set_ylim(-0.05, 1.05)
-    a2.legend(fontsize=8, loc="upper right")
+    for col, (key, label, top, corner) in enumerate((("area", "area / original area", 1.1, "lower right"),
+                                                     ("length_error", "max relative edge-length error", 1.05,
+                                                      "upper right"))):
+        ax = fig.add_subplot(gs[1, col])
+        ax.plot(ts, s[f"{key}_matrix"], color="tab:red", lw=2, label="matrices")
+        ax.plot(ts, s[f"{key}_dc"], color="tab:orange", lw=2, ls="--", label="dual complex")
+        ax.set_xlabel("t")
+        ax.set_ylabel(label)
+        ax.set_ylim(-0.05, top)
+        ax.legend(fontsize=8, loc=corner)
     return fig
 
 

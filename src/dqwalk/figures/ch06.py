@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..deform import deform_points, grid_points, inverse_square_weights, jacobian_determinant, local_linear_parts
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 from ..widgets.ch06 import (CANVAS, DEFAULT_POSITIONS, HANDLE_NAMES, PhotoMesh, compute_deformation, draw_handles,
                             handles_from_params, photo)
 
@@ -159,8 +159,7 @@ def ramp_blend(points, theta, L=1.0):
 
     p = np.asarray(points, dtype=float)
     w = np.clip(p[..., 0] / L, 0.0, 1.0).reshape(-1)
-    qs = DualComplex.from_array(np.array([DualComplex.identity().to_array(),
-                                          DualComplex.from_rotation_translation(theta, [0.0, 0.0]).to_array()]))
+    qs = DualComplex.concatenate([DualComplex.identity(), DualComplex.from_rotation_translation(theta, [0.0, 0.0])])
     b = dual_complex_blend(qs, np.stack([1 - w, w], -1), reference="first")
     return b.apply(p.reshape(-1, 2)).reshape(p.shape)
 

@@ -5,23 +5,17 @@ from __future__ import annotations
 import numpy as np
 
 from ..shapes import PLANE_FACE_COLOURS, paper_plane_3d
-from ..widgets._base import new_figure
-from ..widgets.ch07 import compute_screw, set_equal_3d as _equal_3d
+from ..widgets import new_figure, set_equal_3d, y_up
+from ..widgets.ch07 import compute_screw
 
 __all__ = ["screw_motion", "plucker_moment", "contraction", "FIGURES"]
-
-
-def _yup(p):
-    """Course coordinates (y up) to matplotlib's 3D axes (z up): (x, y, z) → (x, z, y)."""
-    p = np.asarray(p)
-    return p[..., 0], p[..., 2], p[..., 1]
 
 
 def _plane(ax, T, alpha=1.0, colours=PLANE_FACE_COLOURS, size=0.6):
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     v, f = paper_plane_3d(size)
     w = v @ T[:3, :3].T + T[:3, 3]
-    X, Y, Z = _yup(w)
+    X, Y, Z = y_up(w)
     ax.add_collection3d(Poly3DCollection([np.column_stack([X[i], Y[i], Z[i]]) for i in f],
                                          facecolors=colours[:len(f)], edgecolors="k", linewidths=0.4, alpha=alpha))
     return w
@@ -47,19 +41,19 @@ def screw_motion(**params):
     ax = fig.add_subplot(gs[0], projection="3d")
     along = (np.asarray(helix) - p) @ l                          # the helix's extent along the axis
     line = p + np.array([along.min() - 1.0, along.max() + 1.0])[:, None] * l
-    ax.plot(*_yup(line), "k-.", lw=1.2, label="screw axis")
-    ax.plot(*_yup(helix), color="tab:purple", lw=2, label="path of the nose")
+    ax.plot(*y_up(line), "k-.", lw=1.2, label="screw axis")
+    ax.plot(*y_up(helix), color="tab:purple", lw=2, label="path of the nose")
     pts = [line, helix]
     ks = np.linspace(0, len(frames) - 1, 7).round().astype(int)
     for k in ks[1:-1]:
         pts.append(_plane(ax, frames[k], alpha=0.3, size=0.9))
     pts.append(_plane(ax, frames[0], alpha=0.6, colours=["0.7"] * 4, size=0.9))
     pts.append(_plane(ax, frames[-1], size=0.9))
-    ax.scatter(*_yup(p[None]), color="k", s=15)
+    ax.scatter(*y_up(p[None]), color="k", s=15)
     ax.set_xlabel("x")
     ax.set_ylabel("z")
     ax.set_zlabel("y (up)")
-    _equal_3d(ax, np.concatenate(pts))
+    set_equal_3d(ax, np.concatenate(pts))
     ax.view_init(elev=15, azim=-50)
     ax.legend(loc="upper left", fontsize=8)
     ax.set_title(f"turn θ = {np.degrees(theta):.0f}° about the axis, slide d = {d:.2f} along it", fontsize=9)
@@ -102,30 +96,30 @@ def plucker_moment(l=(1.0, 0.0, -0.5), p=(0.4, 0.0, 1.6)):
     fig = new_figure((6.4, 5.2))
     ax = fig.add_subplot(projection="3d")
     line = p + np.linspace(-1.5, 3.2, 2)[:, None] * l
-    ax.plot(*_yup(line), "k-", lw=1.5)
-    ax.text(*_yup(line[1]), "  the line", fontsize=9)
+    ax.plot(*y_up(line), "k-", lw=1.5)
+    ax.text(*y_up(line[1]), "  the line", fontsize=9)
     o = np.zeros(3)
-    ax.scatter(*_yup(o[None]), color="k", s=20)
-    ax.text(*_yup(o), "  O", fontsize=9)
+    ax.scatter(*y_up(o[None]), color="k", s=20)
+    ax.text(*y_up(o), "  O", fontsize=9)
 
     def arrow(a, b, colour, label, lw=2.0):
-        ax.quiver(*_yup(a), *_yup(b - a), color=colour, lw=lw, arrow_length_ratio=0.12)
-        ax.text(*_yup(b), "  " + label, color=colour, fontsize=9)
+        ax.quiver(*y_up(a), *y_up(b - a), color=colour, lw=lw, arrow_length_ratio=0.12)
+        ax.text(*y_up(b), "  " + label, color=colour, fontsize=9)
 
     arrow(o, p, "tab:blue", "p")
     arrow(o, p2, "tab:cyan", "p + s l", lw=1.2)
     arrow(p, p + l, "tab:green", "l (unit)")
     arrow(o, m, "tab:red", "m = p × l")
-    ax.plot(*_yup(np.stack([o, foot])), "k:", lw=1.2)
-    ax.text(*_yup(foot * 0.55), f"distance {np.linalg.norm(m):.2f} = |m|", fontsize=8, va="top")
+    ax.plot(*y_up(np.stack([o, foot])), "k:", lw=1.2)
+    ax.text(*y_up(foot * 0.55), f"distance {np.linalg.norm(m):.2f} = |m|", fontsize=8, va="top")
     # the plane through O and the line, as a translucent patch
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     e1 = foot / np.linalg.norm(foot)
     corners = [a * e1 * 1.3 * np.linalg.norm(foot) + b * l for a, b in ((-0.2, -1.5), (1.2, -1.5), (1.2, 3.2),
                                                                             (-0.2, 3.2))]
-    X, Y, Z = _yup(np.array(corners))
+    X, Y, Z = y_up(np.array(corners))
     ax.add_collection3d(Poly3DCollection([np.column_stack([X, Y, Z])], facecolors="tab:gray", alpha=0.12))
-    _equal_3d(ax, np.concatenate([line, [o, m, p2]]), pad=0.2)
+    set_equal_3d(ax, np.concatenate([line, [o, m, p2]]), pad=0.2)
     ax.set_xlabel("x")
     ax.set_ylabel("z")
     ax.set_zlabel("y (up)")

@@ -6,19 +6,13 @@ import numpy as np
 
 from .. import interpolate as I
 from ..dual_quaternion import DualQuaternion
-from ..widgets._base import new_figure
+from ..widgets import new_figure, y_up
 from ..widgets.ch08 import COLOURS, compute_sword, sword_lines
 
 __all__ = ["sword_paths", "dlb_gap_data", "dlb_gap_vs_angle", "sign_trap_data", "sign_trap", "FIGURES"]
 
 
 NAMES = {"lerp": "lerp of matrices", "slerp+lerp": "slerp + lerp", "dlb": "DLB", "sclerp": "ScLERP"}
-
-
-def _yup(p):
-    """Course coordinates (y up) to matplotlib's 3D axes (z up): (x, y, z) → (x, z, y)."""
-    p = np.asarray(p)
-    return p[..., 0], p[..., 2], p[..., 1]
 
 
 def sword_paths(turn=150.0, ts=(0.0, 0.25, 0.5, 0.75, 1.0)):
@@ -41,12 +35,12 @@ def sword_paths(turn=150.0, ts=(0.0, 0.25, 0.5, 0.75, 1.0)):
     c, r = (pts.max(0) + pts.min(0)) / 2, (pts.max(0) - pts.min(0)).max() / 2 + 0.1
     for k, m in enumerate(I.METHODS):
         ax = fig.add_subplot(gs[k // 2, k % 2], projection="3d")
-        ax.plot(*_yup(line), "k-.", lw=0.9)
-        ax.plot(*_yup(s["tips"][m]), color=COLOURS[m], lw=1.2, alpha=0.9)
+        ax.plot(*y_up(line), "k-.", lw=0.9)
+        ax.plot(*y_up(s["tips"][m]), color=COLOURS[m], lw=1.2, alpha=0.9)
         for j, T in enumerate(frames[m]):
             alpha = 0.3 + 0.7 * j / (len(ts) - 1)
             for a, b in sword_lines() @ T[:3, :3].T + T[:3, 3]:
-                ax.plot(*_yup(np.stack([a, b])), color=COLOURS[m], lw=2.4, alpha=alpha, solid_capstyle="round")
+                ax.plot(*y_up(np.stack([a, b])), color=COLOURS[m], lw=2.4, alpha=alpha, solid_capstyle="round")
         ax.set_xlim(c[0] - r, c[0] + r)
         ax.set_ylim(c[2] - r, c[2] + r)
         ax.set_zlim(c[1] - r, c[1] + r)

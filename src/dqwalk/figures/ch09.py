@@ -5,11 +5,23 @@ from __future__ import annotations
 import numpy as np
 
 from ..skinning import arm_pose, bulge, cross_section_radii, cylinder_arm, mesh_volume, skin
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 
 __all__ = ["candy_wrapper_curves", "candy_wrapper", "bulge_curves", "bulge_vs_bend", "figure_arm", "draw_shaded_arm",
            "shaded_arms", "twist_shaded", "elbow_turn", "flip_past_180", "bend_profile", "elbow_closeups",
            "bend_frame", "scale_radii", "FIGURES"]
+
+
+def _sweep(name, angles_deg, keys, measures) -> dict:
+    """``measures(angle in radians)`` (a dict of numbers by key) at each angle in degrees, as one array per key,
+    with the angles (degrees) under ``name``."""
+    angles = np.asarray(angles_deg, dtype=float)
+    out = {k: np.empty(angles.shape) for k in keys}
+    for i, a in enumerate(angles):
+        for k, v in measures(np.radians(a)).items():
+            out[k][i] = v
+    out[name] = angles
+    return out
 
 
 def candy_wrapper_curves(twists_deg=np.linspace(0, 180, 37), arm=None) -> dict:
@@ -23,16 +35,17 @@ def candy_wrapper_curves(twists_deg=np.linspace(0, 180, 37), arm=None) -> dict:
     """
     arm = arm or cylinder_arm(n_rings=129, n_around=48)
     v0 = mesh_volume(arm.faces, arm.vertices)
-    tw = np.asarray(twists_deg, dtype=float)
-    out = {k: np.empty(tw.shape) for k in ("lbs_radius", "dqs_radius", "lbs_volume", "dqs_volume")}
-    for i, t in enumerate(tw):
-        pose = arm_pose(arm, twist=np.radians(t))
+
+    def measures(twist):
+        pose = arm_pose(arm, twist=twist)
+        out = {}
         for m in ("lbs", "dqs"):
             p = skin(arm, pose, m)
-            out[f"{m}_radius"][i] = cross_section_radii(arm, p).min() / arm.radius
-            out[f"{m}_volume"][i] = mesh_volume(arm.faces, p) / v0
-    out["twist"] = tw
-    return out
+            out[f"{m}_radius"] = cross_section_radii(arm, p).min() / arm.radius
+            out[f"{m}_volume"] = mesh_volume(arm.faces, p) / v0
+        return out
+
+    return _sweep("twist", twists_deg, ("lbs_radius", "dqs_radius", "lbs_volume", "dqs_volume"), measures)
 
 
 def candy_wrapper(curves=None):
@@ -65,16 +78,15 @@ def bulge_curves(bends_deg=np.linspace(0, 135, 28), arm=None) -> dict:
     True
     """
     arm = arm or cylinder_arm(n_rings=129, n_around=48)
-    be = np.asarray(bends_deg, dtype=float)
-    out = {k: np.empty(be.shape) for k in ("lbs", "dqs", "compensated", "cor")}
-    for i, b in enumerate(be):
-        pose = arm_pose(arm, bend=np.radians(b))
-        out["lbs"][i] = bulge(arm, pose, skin(arm, pose, "lbs"))
-        out["dqs"][i] = bulge(arm, pose, skin(arm, pose, "dqs"))
-        out["compensated"][i] = bulge(arm, pose, skin(arm, pose, "dqs", compensation=1.0))
-        out["cor"][i] = bulge(arm, pose, skin(arm, pose, "cor"))
-    out["bend"] = be
-    return out
+
+    def measures(bend):
+        pose = arm_pose(arm, bend=bend)
+        return {"lbs": bulge(arm, pose, skin(arm, pose, "lbs")),
+                "dqs": bulge(arm, pose, skin(arm, pose, "dqs")),
+                "compensated": bulge(arm, pose, skin(arm, pose, "dqs", compensation=1.0)),
+                "cor": bulge(arm, pose, skin(arm, pose, "cor"))}
+
+    return _sweep("bend", bends_deg, ("lbs", "dqs", "compensated", "cor"), measures)
 
 
 def bulge_vs_bend(curves=None):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..kinematics import control, pham_task, planar_arm, six_joint_arm
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 
 __all__ = ["FIGURES", "pham_runs", "planar_runs", "fk_figure", "components_figure", "gain_figure",
            "planar_components_figure", "PINV_GAIN", "TRANSPOSE_GAIN"]

@@ -9,7 +9,7 @@ from ..dual_quaternion import DualQuaternion
 from ..engine import (arm_locals, dual_quaternions_from_matrices, joint_world_matrices, mesh_from_arm,
                       pack_dual_quaternions, shader_dqs, shader_lbs, skinning_matrices)
 from ..skinning import cylinder_arm
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 
 __all__ = ["FIGURES", "hemisphere_figure", "float32_figure", "float32_errors", "OFFSETS"]
 

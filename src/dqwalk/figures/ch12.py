@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..widgets._base import new_figure
+from ..widgets import new_figure
 
 __all__ = ["FIGURES", "hat", "twist_matrix", "so4_generator", "sphere_motion", "contraction_errors",
            "contraction_figure", "hierarchy_figure", "twist_from_dq"]

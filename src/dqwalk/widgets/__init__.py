@@ -1,14 +1,19 @@
 """Interactive demos of the course, one line each in a notebook (``dqwalk.widgets.<name>()``).
 
-Each demo is a thin wrapper (:func:`dqwalk.widgets._base.demo`) around a pure ``compute_*`` function (a typed
-result, a frozen dataclass) and a :class:`~dqwalk.widgets._base.Scene` that draws it in place (``draw_*(state,
-fig)`` is the same scene on a given Figure), which the tests call directly; ``<name>_twin()`` gives its static
-twin, drawn by the same scene (:func:`~dqwalk.widgets._base.twin_renderer`).
-Chapter modules: ``ch01`` … ``ch10``; their public demos are re-exported here as they are written.
+Each demo is a thin wrapper (:func:`demo`) around a pure ``compute_*`` function (a typed result, a frozen
+dataclass, with :class:`Result`'s read access) and a :class:`Scene` that draws it in place (``draw_*(state, fig)``
+is the same scene on a given Figure), which the tests call directly; ``<name>_twin()`` gives its static twin,
+drawn by the same scene (:func:`twin_renderer`). The machinery is public here for the figures, the twins and
+the tests: :func:`new_figure`, :class:`Scene`, :class:`Result`, :class:`LiveCanvas`, :func:`png_rgb`,
+:func:`slider`, and for 3D axes with the course's y up, :func:`y_up` and :func:`set_equal_3d`.
+Chapter modules: ``ch01`` … ``ch10``; their public demos are found here by name (imported on first use).
 """
 import importlib as _importlib
 
-_DEMOS = {}  # demo name -> chapter module, filled in by the chapters below
+from ._base import LiveCanvas, Result, Scene, demo, new_figure, png_rgb, set_equal_3d, slider, twin_renderer, y_up
+
+__all__ = ["LiveCanvas", "Result", "Scene", "demo", "new_figure", "png_rgb", "set_equal_3d", "slider",
+           "twin_renderer", "y_up"]
 
 
 def __getattr__(name):

@@ -22,7 +22,8 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["demo", "new_figure", "Scene", "Result", "LiveCanvas", "twin_renderer"]
+__all__ = ["demo", "new_figure", "Scene", "Result", "LiveCanvas", "twin_renderer", "png_rgb", "slider", "y_up",
+           "set_equal_3d"]
 
 #: pixels per inch of the live picture (the static twins keep their own dpi)
 LIVE_DPI = 72
@@ -32,6 +33,24 @@ def new_figure(figsize=(8, 4)):
     """A matplotlib Figure that is not registered with pyplot (so nothing leaks between cells)."""
     from matplotlib.figure import Figure
     return Figure(figsize=figsize, layout="constrained")
+
+
+def y_up(p):
+    """Course coordinates (y up) to matplotlib's 3D axes (z up): points (..., 3) as the three arrays
+    (x, z, y), ready for ``ax.plot(*y_up(p))``."""
+    p = np.asarray(p)
+    return p[..., 0], p[..., 2], p[..., 1]
+
+
+def set_equal_3d(ax, pts, pad=0.3):
+    """Equal scaling on a 3D Axes drawn with :func:`y_up` around the points pts (..., 3), course coordinates."""
+    pts = np.asarray(pts).reshape(-1, 3)
+    c = (pts.max(0) + pts.min(0)) / 2
+    r = (pts.max(0) - pts.min(0)).max() / 2 + pad
+    ax.set_xlim(c[0] - r, c[0] + r)
+    ax.set_ylim(c[2] - r, c[2] + r)
+    ax.set_zlim(c[1] - r, c[1] + r)
+    ax.set_box_aspect((1, 1, 1))
 
 
 class Result:
@@ -211,6 +230,12 @@ def twin_renderer(scene: type[Scene], compute: Callable, dpi=64) -> Callable:
     (the live widget's own drawing, at a smaller dpi and a tighter PNG compression)."""
     live = LiveCanvas(scene(), dpi=dpi, compress_level=6, palette=True)
     return lambda **params: live.frame(compute(**params))
+
+
+def slider(description, value, min, max, step):
+    """A demo's float slider: its label, start value, range and step."""
+    import ipywidgets as W
+    return W.FloatSlider(value=value, min=min, max=max, step=step, description=description)
 
 
 def _in_kernel() -> bool:

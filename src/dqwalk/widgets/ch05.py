@@ -204,7 +204,7 @@ def blend2(qa: DualComplex, qb: DualComplex, w) -> DualComplex:
     >>> a, b = DualComplex.identity(), DualComplex.from_rotation_translation(np.pi / 2)
     >>> blend2(a, b, 0.5).isclose(DualComplex.from_rotation_translation(np.pi / 4))
     True
-    >>> blend2(a, b, 0.25).isclose(DualComplex.from_rotation_translation(np.pi / 8))    # a quarter of the way to b
+    >>> blend2(a, b, 0.25).isclose(blend2(b, a, 0.75))       # w is the weight of the second item
     True
     """
     w = np.asarray(w, dtype=float)

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..dual_quaternion import DualQuaternion, sclerp
 from ..shapes import PLANE_FACE_COLOURS, paper_plane_3d
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, set_equal_3d, y_up
 
 __all__ = ["compute_screw", "draw_screw", "screw_demo", "screw_twin", "axis_direction", "draw_body",
            "set_equal_3d", "ScrewState", "ScrewScene"]
@@ -76,29 +76,12 @@ def compute_screw(azimuth=20.0, elevation=75.0, angle=270.0, displacement=2.0, o
                       helix=helix, sclerp_end=sclerp(DualQuaternion.identity(), Q, 1.0))
 
 
-def set_equal_3d(ax, pts, pad=0.3):
-    """Equal scaling on a 3D Axes around the points pts (..., 3)."""
-    pts = np.asarray(pts).reshape(-1, 3)
-    c = (pts.max(0) + pts.min(0)) / 2
-    r = (pts.max(0) - pts.min(0)).max() / 2 + pad
-    ax.set_xlim(c[0] - r, c[0] + r)
-    ax.set_ylim(c[2] - r, c[2] + r)
-    ax.set_zlim(c[1] - r, c[1] + r)
-    ax.set_box_aspect((1, 1, 1))
-
-
-def _yup(p):
-    """Course coordinates (y up) to matplotlib's (z up): (x, y, z) → (x, z, y)."""
-    p = np.asarray(p)
-    return p[..., 0], p[..., 2], p[..., 1]
-
-
 def draw_body(ax, T, alpha=1.0, colours=PLANE_FACE_COLOURS):
     """Draw the paper plane moved by the homogeneous matrix T (4, 4) on a 3D Axes (y up)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     v, f = paper_plane_3d(0.6)
     w = v @ T[:3, :3].T + T[:3, 3]
-    X, Y, Z = _yup(w)
+    X, Y, Z = y_up(w)
     tris = [np.column_stack([X[i], Y[i], Z[i]]) for i in f]
     ax.add_collection3d(Poly3DCollection(tris, facecolors=colours[:len(tris)], edgecolors="k", linewidths=0.4,
                                          alpha=alpha))
@@ -107,7 +90,7 @@ def draw_body(ax, T, alpha=1.0, colours=PLANE_FACE_COLOURS):
 
 def _body_triangles(T):
     v, f = paper_plane_3d(0.6)
-    X, Y, Z = _yup(v @ T[:3, :3].T + T[:3, 3])
+    X, Y, Z = y_up(v @ T[:3, :3].T + T[:3, 3])
     return [np.column_stack([X[i], Y[i], Z[i]]) for i in f]
 
 
@@ -146,14 +129,14 @@ class ScrewScene(Scene):
     def update(self, s: ScrewState):
         l, p, frames, helix = s.direction, s.point, s.frames, s.helix
         line = p + np.linspace(-3, 3, 2)[:, None] * l
-        self.axis_line.set_data_3d(*_yup(line))
-        self.helix.set_data_3d(*_yup(helix))
+        self.axis_line.set_data_3d(*y_up(line))
+        self.helix.set_data_3d(*y_up(helix))
         ks = np.linspace(0, len(frames) - 1, _GHOSTS + 2).round().astype(int)[1:-1]
         for coll, k in zip(self.ghosts, ks):
             coll.set_verts(_body_triangles(frames[k]))
         self.start.set_verts(_body_triangles(frames[0]))
         self.end.set_verts(_body_triangles(frames[-1]))
-        self.point.set_data_3d(*_yup(p[None]))
+        self.point.set_data_3d(*y_up(p[None]))
         theta, d = s.dual_angle
         self.title.set_text(f"θ̂ = {np.degrees(theta):.0f}° + ε {d:.2f},  pitch {s.pitch:.2f} per rad")
         # equal scaling around the content, in whole units (a slider move seldom changes the box)

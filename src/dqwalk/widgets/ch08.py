@@ -13,8 +13,7 @@ import numpy as np
 from ..dual_quaternion import DualQuaternion
 from ..quaternion import Quaternion
 from .. import interpolate as I
-from ._base import Result, Scene, demo, new_figure
-from .ch07 import _yup, set_equal_3d
+from ._base import Result, Scene, demo, new_figure, set_equal_3d, y_up
 
 __all__ = ["sword_lines", "key_poses", "compute_sword", "draw_sword", "sword_demo", "sword_twin", "COLOURS",
            "TIP", "Sword", "SwordScene"]
@@ -102,13 +101,13 @@ def _sword_xyz(T):
     """The sword's segments moved by T, as one polyline with NaN breaks, in matplotlib's z-up order."""
     seg = sword_lines() @ T[:3, :3].T + T[:3, 3]
     gap = np.full((len(seg), 1, 3), np.nan)
-    return _yup(np.concatenate([seg, gap], axis=1).reshape(-1, 3))
+    return y_up(np.concatenate([seg, gap], axis=1).reshape(-1, 3))
 
 
 def _draw_sword_at(ax, T, colour, lw=2.5, alpha=1.0):
     seg = sword_lines() @ T[:3, :3].T + T[:3, 3]
     for a, b in seg:
-        ax.plot(*_yup(np.stack([a, b])), color=colour, lw=lw, alpha=alpha, solid_capstyle="round")
+        ax.plot(*y_up(np.stack([a, b])), color=colour, lw=lw, alpha=alpha, solid_capstyle="round")
     return seg.reshape(-1, 3)
 
 
@@ -150,11 +149,11 @@ class SwordScene(Scene):
                 line.set_data_3d(*_sword_xyz(P))
                 pts.append((sword_lines() @ P[:3, :3].T + P[:3, 3]).reshape(-1, 3))
             for m in self.methods:
-                self.tip_lines[m].set_data_3d(*_yup(s.tips[m]))
+                self.tip_lines[m].set_data_3d(*y_up(s.tips[m]))
                 pts.append(s.tips[m])
             d, p = s.axis
             line = p + np.linspace(-2.5, 2.5, 2)[:, None] * d
-            self.axis_line.set_data_3d(*_yup(line))
+            self.axis_line.set_data_3d(*y_up(line))
             set_equal_3d(self.ax, np.concatenate(pts + [line]), pad=0.6)
             mid = (s.ts[1:] + s.ts[:-1]) / 2
             for m in self.methods:

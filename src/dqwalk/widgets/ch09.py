@@ -14,7 +14,7 @@ import numpy as np
 from ..skinning import (Arm, arm_pose, bulge, bulge_compensation, compensation_coefficients, cross_section_radii,
                         cylinder_arm, mesh_volume)
 from ..blend import dual_quaternion_skinning, linear_blend_skinning
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, y_up
 
 __all__ = ["widget_arm", "compute_skinning", "draw_skinning", "skinning_demo", "skinning_twin", "Skinning",
            "SkinningScene"]
@@ -91,11 +91,6 @@ def compute_skinning(twist=90.0, bend=0.0, compensation=False, n_vertices=10_000
                     compensation=bool(compensation), **measures, seconds=time.perf_counter() - t0)
 
 
-def _yup(p):
-    p = np.asarray(p)
-    return p[..., 0], p[..., 2], p[..., 1]
-
-
 def _wire(arm: Arm, p):
     """The arm's wireframe as two NaN-broken polylines (rings, then lines along the arm), matplotlib z-up."""
     rings = p[: arm.n_rings * arm.n_around].reshape(arm.n_rings, arm.n_around, 3)
@@ -104,7 +99,7 @@ def _wire(arm: Arm, p):
     loops = np.concatenate([rings[idx], rings[idx][:, :1], np.full((len(idx), 1, 3), np.nan)], axis=1)
     cols = rings[:, :: max(1, arm.n_around // 8)].transpose(1, 0, 2)
     cols = np.concatenate([cols, np.full((len(cols), 1, 3), np.nan)], axis=1)
-    return _yup(loops.reshape(-1, 3)), _yup(cols.reshape(-1, 3))
+    return y_up(loops.reshape(-1, 3)), y_up(cols.reshape(-1, 3))
 
 
 _METHODS = (("lbs", "tab:red", "LBS"), ("dqs", "tab:blue", "DQS"))
@@ -139,7 +134,7 @@ class SkinningScene(Scene):
             r, c = _wire(s.arm, getattr(s, name))
             rings.set_data_3d(*r)
             cols.set_data_3d(*c)
-            bones.set_data_3d(*_yup(s.pose.joints))
+            bones.set_data_3d(*y_up(s.pose.joints))
             extra = " + compensation" if name == "dqs" and s.compensation else ""
             title.set_text(f"{label}{extra}: min radius {getattr(s, name + '_radius'):.2f} r, volume "
                            f"{getattr(s, name + '_volume'):.3f}, bulge {100 * getattr(s, name + '_bulge'):.1f} %")
