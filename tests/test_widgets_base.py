@@ -67,3 +67,20 @@ def test_live_limits_are_sticky_and_twins_exact():
     assert np.allclose(live.ax.get_xlim(), (-1.0, 1.0)) and live.background_stale
     live.update((-1.0, 3.0))                    # outside the view: it follows at once
     assert np.allclose(live.ax.get_ylim(), (-1.0, 3.0))
+
+
+def test_slider_reads_label_start_range_step_in_that_order():
+    from dqwalk.widgets import slider
+    s = slider("angle (°)", 40.0, -180, 180, 5)
+    assert (s.description, s.value, s.min, s.max, s.step) == ("angle (°)", 40.0, -180, 180, 5)
+
+
+def test_y_up_puts_the_course_y_on_matplotlibs_vertical_axis():
+    from dqwalk.widgets import new_figure, set_equal_3d, y_up
+    p = np.array([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])
+    x, z_as_y, y_as_z = y_up(p)
+    assert x.tolist() == [1, 4] and z_as_y.tolist() == [3, 6] and y_as_z.tolist() == [2, 5]
+    ax = new_figure().add_subplot(projection="3d")
+    set_equal_3d(ax, p, pad=0.0)                 # the course's y (2 … 5) is matplotlib's z, centred in a cube
+    assert np.allclose(ax.get_zlim(), (2.0, 5.0)) and np.allclose(ax.get_xlim(), (1.0, 4.0))
+    assert np.allclose(ax.get_ylim(), (3.0, 6.0))

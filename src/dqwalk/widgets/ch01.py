@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..shapes import closed, sprite_2d
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["compute_complex_product", "draw_complex_product", "complex_product_demo", "complex_product_twin",
            "complex_from_polar", "apply_complex", "ComplexProduct", "ComplexProductScene"]
@@ -141,12 +141,11 @@ def _readout(s):
 
 def complex_product_demo():
     """Sliders for the lengths and angles (degrees) of a and b."""
-    import ipywidgets as W
     controls = {
-        "r1": W.FloatSlider(value=1.0, min=0.2, max=2.0, step=0.05, description="|a|"),
-        "theta1": W.FloatSlider(value=30.0, min=-180, max=180, step=1, description="arg a (°)"),
-        "r2": W.FloatSlider(value=1.0, min=0.2, max=2.0, step=0.05, description="|b|"),
-        "theta2": W.FloatSlider(value=60.0, min=-180, max=180, step=1, description="arg b (°)"),
+        "r1": slider("|a|", 1.0, 0.2, 2.0, 0.05),
+        "theta1": slider("arg a (°)", 30.0, -180, 180, 1),
+        "r2": slider("|b|", 1.0, 0.2, 2.0, 0.05),
+        "theta2": slider("arg b (°)", 60.0, -180, 180, 1),
     }
     return demo(compute_complex_product, ComplexProductScene, controls, readout=_readout)
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..shapes import closed, sprite_2d
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["rotation_2d", "homogeneous_2d", "compute_orders", "draw_orders", "orders_demo", "orders_twin",
            "Orders", "OrdersScene"]
@@ -124,11 +124,10 @@ def draw_orders(state: Orders, fig):
 
 def orders_demo():
     """Sliders for the angle (degrees) and the translation."""
-    import ipywidgets as W
     controls = {
-        "angle": W.FloatSlider(value=40.0, min=-180, max=180, step=1, description="angle (°)"),
-        "tx": W.FloatSlider(value=1.5, min=-2, max=2, step=0.05, description="t_x"),
-        "ty": W.FloatSlider(value=0.5, min=-2, max=2, step=0.05, description="t_y"),
+        "angle": slider("angle (°)", 40.0, -180, 180, 1),
+        "tx": slider("t_x", 1.5, -2, 2, 0.05),
+        "ty": slider("t_y", 0.5, -2, 2, 0.05),
     }
     return demo(compute_orders, OrdersScene, controls,
                 readout=lambda s: f"|R t − t| = {s.gap:.3f} (zero only when the angle is 0 or t = 0)")

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..quaternion import Quaternion, slerp
 from ..shapes import PLANE_FACE_COLOURS, paper_plane_3d
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["euler_quaternion", "euler_matrix", "compute_gimbal", "draw_gimbal", "gimbal_demo", "gimbal_twin",
            "POSE_A", "POSE_B", "angular_speeds", "compute_slerp", "draw_slerp", "slerp_demo", "slerp_twin",
@@ -166,11 +166,10 @@ def draw_gimbal(state: Gimbal, fig):
 
 def gimbal_demo():
     """Roll, pitch and yaw sliders (degrees) on the paper plane; set pitch to 90° to see the lock."""
-    import ipywidgets as W
     controls = {
-        "roll": W.FloatSlider(value=0.0, min=-180, max=180, step=1, description="roll z (°)"),
-        "pitch": W.FloatSlider(value=0.0, min=-90, max=90, step=1, description="pitch x (°)"),
-        "yaw": W.FloatSlider(value=0.0, min=-180, max=180, step=1, description="yaw y (°)"),
+        "roll": slider("roll z (°)", 0.0, -180, 180, 1),
+        "pitch": slider("pitch x (°)", 0.0, -90, 90, 1),
+        "yaw": slider("yaw y (°)", 0.0, -180, 180, 1),
     }
     return demo(compute_gimbal, GimbalScene, controls,
                 readout=lambda s: f"rank of the slider axes: {s.rank} (smallest singular value "
@@ -321,8 +320,7 @@ def draw_slerp(state: SlerpState, fig):
 
 def slerp_demo():
     """A slider for t between pose A and pose B."""
-    import ipywidgets as W
-    controls = {"t": W.FloatSlider(value=0.5, min=0.0, max=1.0, step=0.01, description="t")}
+    controls = {"t": slider("t", 0.5, 0.0, 1.0, 0.01)}
     return demo(compute_slerp, SlerpScene, controls)
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from .. import dual as D
 from ..autodiff_examples import bezier_arc_length
 from ..dual import Dual
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["FUNCTIONS", "compute_tangent", "draw_tangent", "tangent_demo", "tangent_twin", "X_RANGE",
            "Tangent", "TangentScene"]
@@ -133,7 +133,7 @@ def tangent_demo():
     """The tangent explorer: a function dropdown and an x slider."""
     import ipywidgets as W
     controls = {
-        "x": W.FloatSlider(value=0.8, min=X_RANGE[0], max=X_RANGE[1], step=0.05, description="x"),
+        "x": slider("x", 0.8, X_RANGE[0], X_RANGE[1], 0.05),
         "function": W.Dropdown(options=list(FUNCTIONS), value="x · sin 3x", description="f"),
     }
     return demo(compute_tangent, TangentScene, controls, readout=_readout)

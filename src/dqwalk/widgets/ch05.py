@@ -19,7 +19,7 @@ from ..blend import dual_complex_blend
 from ..deform import grid_points, rasterise
 from ..dual_complex import DualComplex
 from ..shapes import closed, sprite_2d
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["compute_compose", "draw_compose", "compose_demo", "compose_twin", "blend2", "matrix_blend2",
            "polygon_area", "edge_lengths", "interpolate_both", "turns", "y_weights", "compute_blend",
@@ -168,14 +168,13 @@ def _compose_readout(state):
 
 def compose_demo():
     """Compose two dual complex numbers: angle and translation sliders for a and for b."""
-    import ipywidgets as W
     d = dict(angle_a=90.0, tx_a=2.0, ty_a=0.0, angle_b=45.0, tx_b=0.0, ty_b=1.5)
     controls = {}
     for k, v in d.items():
         if k.startswith("angle"):
-            controls[k] = W.FloatSlider(value=v, min=-180, max=180, step=5, description=f"{k} °")
+            controls[k] = slider(f"{k} °", v, -180, 180, 5)
         else:
-            controls[k] = W.FloatSlider(value=v, min=-3, max=3, step=0.1, description=k)
+            controls[k] = slider(k, v, -3, 3, 0.1)
     return demo(compute_compose, ComposeScene, controls, readout=_compose_readout)
 
 
@@ -421,10 +420,9 @@ def _blend_readout(state):
 def blend_demo():
     """The blend-weight slider w, the weight of b in (1 − w)·a + w·b (0.3 by default: the talk's 70 % a : 30 % b),
     and the turn angle of the y-dependent deformation."""
-    import ipywidgets as W
     controls = {
-        "weight": W.FloatSlider(value=0.3, min=0.0, max=1.0, step=0.05, description="weight w"),
-        "turn": W.FloatSlider(value=40.0, min=-90.0, max=90.0, step=5.0, description="turn °"),
+        "weight": slider("weight w", 0.3, 0.0, 1.0, 0.05),
+        "turn": slider("turn °", 40.0, -90.0, 90.0, 5.0),
     }
     return demo(compute_blend, BlendScene, controls, readout=_blend_readout)
 

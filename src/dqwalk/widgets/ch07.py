@@ -12,7 +12,7 @@ import numpy as np
 
 from ..dual_quaternion import DualQuaternion, sclerp
 from ..shapes import PLANE_FACE_COLOURS, paper_plane_3d
-from ._base import Result, Scene, demo, new_figure, set_equal_3d, y_up
+from ._base import Result, Scene, demo, new_figure, set_equal_3d, slider, y_up
 
 __all__ = ["compute_screw", "draw_screw", "screw_demo", "screw_twin", "axis_direction", "draw_body",
            "set_equal_3d", "ScrewState", "ScrewScene"]
@@ -161,13 +161,12 @@ def _readout(state):
 
 def screw_demo():
     """The screw explorer: axis azimuth / elevation, axis offset, angle and displacement sliders."""
-    import ipywidgets as W
     controls = {
-        "azimuth": W.FloatSlider(value=20, min=-180, max=180, step=5, description="azimuth °"),
-        "elevation": W.FloatSlider(value=75, min=-90, max=90, step=5, description="elevation °"),
-        "offset": W.FloatSlider(value=1.5, min=0, max=3, step=0.1, description="axis offset"),
-        "angle": W.FloatSlider(value=270, min=0, max=360, step=5, description="angle θ °"),
-        "displacement": W.FloatSlider(value=2.0, min=-3, max=3, step=0.1, description="displacement d"),
+        "azimuth": slider("azimuth °", 20, -180, 180, 5),
+        "elevation": slider("elevation °", 75, -90, 90, 5),
+        "offset": slider("axis offset", 1.5, 0, 3, 0.1),
+        "angle": slider("angle θ °", 270, 0, 360, 5),
+        "displacement": slider("displacement d", 2.0, -3, 3, 0.1),
     }
     return demo(compute_screw, ScrewScene, controls, readout=_readout)
 

@@ -13,7 +13,7 @@ import numpy as np
 from ..dual_quaternion import DualQuaternion
 from ..quaternion import Quaternion
 from .. import interpolate as I
-from ._base import Result, Scene, demo, new_figure, set_equal_3d, y_up
+from ._base import Result, Scene, demo, new_figure, set_equal_3d, slider, y_up
 
 __all__ = ["sword_lines", "key_poses", "compute_sword", "draw_sword", "sword_demo", "sword_twin", "COLOURS",
            "TIP", "Sword", "SwordScene"]
@@ -178,10 +178,9 @@ def draw_sword(state: Sword, fig, methods=None):
 
 def sword_demo():
     """The t slider (and the swing angle of the second key pose) moving the sword by all four methods."""
-    import ipywidgets as W
     controls = {
-        "t": W.FloatSlider(value=0.3, min=0, max=1, step=0.02, description="t"),
-        "turn": W.FloatSlider(value=150, min=0, max=179, step=1, description="swing °"),
+        "t": slider("t", 0.3, 0, 1, 0.02),
+        "turn": slider("swing °", 150, 0, 179, 1),
     }
     return demo(compute_sword, SwordScene, controls,
                 readout=lambda s: "det of the 3×3 block at t: " + ", ".join(

@@ -14,7 +14,7 @@ import numpy as np
 from ..skinning import (Arm, arm_pose, bulge, bulge_compensation, compensation_coefficients, cross_section_radii,
                         cylinder_arm, mesh_volume)
 from ..blend import dual_quaternion_skinning, linear_blend_skinning
-from ._base import Result, Scene, demo, new_figure, y_up
+from ._base import Result, Scene, demo, new_figure, slider, y_up
 
 __all__ = ["widget_arm", "compute_skinning", "draw_skinning", "skinning_demo", "skinning_twin", "Skinning",
            "SkinningScene"]
@@ -156,8 +156,8 @@ def skinning_demo():
     """Twist and bend sliders and a compensation switch; LBS and DQS side by side (10,002 vertices)."""
     import ipywidgets as W
     controls = {
-        "twist": W.FloatSlider(value=90, min=0, max=180, step=5, description="twist °"),
-        "bend": W.FloatSlider(value=0, min=0, max=150, step=5, description="bend °"),
+        "twist": slider("twist °", 90, 0, 180, 5),
+        "bend": slider("bend °", 0, 0, 150, 5),
         "compensation": W.Checkbox(value=False, description="bulge compensation (DQS)"),
     }
     return demo(compute_skinning, SkinningScene, controls, readout=_readout)

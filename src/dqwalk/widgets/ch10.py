@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kinematics import planar_arm, solve_ik
-from ._base import Result, Scene, demo, new_figure
+from ._base import Result, Scene, demo, new_figure, slider
 
 __all__ = ["compute_ik", "draw_ik", "ik_demo", "ik_twin", "REST", "Reach", "ReachScene"]
 
@@ -101,11 +101,10 @@ def _readout(state):
 
 def ik_demo():
     """Move the target with the sliders; the arm follows (damped least squares IK from the rest pose)."""
-    import ipywidgets as W
     controls = {
-        "target_x": W.FloatSlider(value=1.2, min=-3.0, max=3.0, step=0.05, description="target x"),
-        "target_y": W.FloatSlider(value=1.0, min=-3.0, max=3.0, step=0.05, description="target y"),
-        "damping": W.FloatSlider(value=0.05, min=0.0, max=0.5, step=0.01, description="damping λ"),
+        "target_x": slider("target x", 1.2, -3.0, 3.0, 0.05),
+        "target_y": slider("target y", 1.0, -3.0, 3.0, 0.05),
+        "damping": slider("damping λ", 0.05, 0.0, 0.5, 0.01),
     }
     return demo(compute_ik, ReachScene, controls, readout=_readout)
 
