@@ -58,8 +58,9 @@ def test_demo_refresh_and_twins():
 
 
 def test_readout_reports_compute_time_and_measures():
-    s = ch09.compute_skinning(twist=90.0)
-    text = ch09._readout(s)
+    box = ch09.skinning_demo()
+    s, text = box.last_state, box.children[-1].value          # the readout under the picture
+    assert s["twist"] == 90.0
     assert 0 < s["seconds"] < 1.0 and "ms (budget 16 ms)" in text
     assert f"radius {s['lbs_radius']:.3f} r" in text
 
