@@ -17,13 +17,9 @@ __all__ = ["LiveCanvas", "Result", "Scene", "demo", "new_figure", "png_rgb", "se
 
 
 def __getattr__(name):
+    """A public name of a chapter module (``blend_demo``, ``draw_orders``, …): the chapters load on first use."""
     for mod in ("ch01", "ch02", "ch03", "ch04", "ch05", "ch06", "ch07", "ch08", "ch09", "ch10"):
-        try:
-            m = _importlib.import_module(f"{__name__}.{mod}")
-        except ModuleNotFoundError as e:
-            if e.name == f"{__name__}.{mod}":
-                continue
-            raise
+        m = _importlib.import_module(f"{__name__}.{mod}")
         if hasattr(m, name):
             return getattr(m, name)
     raise AttributeError(f"dqwalk.widgets has no demo {name!r}")
