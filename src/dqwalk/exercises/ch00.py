@@ -4,8 +4,6 @@ from __future__ import annotations
 import cmath
 import math
 
-import numpy as np
-
 from ._core import Wrong, exercise
 from .answers import as_complex, short
 
