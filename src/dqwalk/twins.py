@@ -147,7 +147,7 @@ def frame_strip(draw: Callable, values: Iterable, label: str, fmt: str = "{:.3g}
     Parameters
     ----------
     draw : callable
-        Returns a matplotlib Figure, or image bytes (see :func:`dqwalk.widgets._base.twin_renderer`), for one
+        Returns a matplotlib Figure, or image bytes (see :func:`dqwalk.widgets.twin_renderer`), for one
         parameter value (the widget's own drawing).
     values : iterable
         The parameter values (keep it to ~8–16 frames: each is an embedded PNG).
