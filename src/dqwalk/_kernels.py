@@ -19,9 +19,19 @@ __all__ = ["CHUNK", "PARALLEL_MIN", "thread_count", "thin_matmul", "rotate_by_ma
 #: Rows per chunk of the batch loops: the temporaries of one chunk stay in the CPU cache.
 CHUNK = 8192
 
+#: Rows per chunk of the 3×3 matrix kernel: its chunk (in and out, 1.5 MB) is still in a core's L2 cache when
+#: the finiteness test reads it, and four times fewer numpy calls per row hold the GIL four times less often
+#: (two threads sharing 8192-row chunks spent much of their time waiting for it).
+MATRIX_CHUNK = 4 * CHUNK
+
 #: Rows from which the rotation kernels split their chunks over threads (below, a thread hand-off costs more
 #: than it saves).
 PARALLEL_MIN = 1 << 17
+
+#: Parts each thread's share of a large input is cut into. More parts let the caller take back more of a late
+#: or busy pool thread's share, but each costs a hand-off: with 4, a 10⁶-row rotation was ~0.3 ms slower on
+#: two cores than with 1.
+PARTS_PER_THREAD = 1
 
 #: The environment variables whose value, when set, is the user's thread limit (the BLAS ones: a user who asks
 #: BLAS for one thread gets one thread here too).
@@ -90,24 +100,26 @@ if hasattr(os, "register_at_fork"):
     os.register_at_fork(after_in_child=_forget_pool)
 
 
-def _over_chunks(n, part):
+def _over_chunks(n, part, chunk=CHUNK):
     """Run ``part(s, e)`` over [0, n) and return the and of its flags (a tuple of bools per part).
 
-    Small n: one call. Large n (≥ :data:`PARALLEL_MIN`): split at multiples of :data:`CHUNK` into one part per
-    thread of :func:`_pool` (numpy's loops release the GIL); the caller runs the first part, then any part no
-    pool thread has started yet (the pool may be busy with another caller's parts), then waits for the rest.
-    The chunks, and so the results bit for bit, are the same either way.
+    Small n: one call. Large n (≥ :data:`PARALLEL_MIN`): split at multiples of ``chunk`` into
+    :data:`PARTS_PER_THREAD` parts per thread of :func:`_pool` (numpy's loops release the GIL), all but the first
+    queued for the pool. The caller runs the first, then takes back, from the last down, every part no pool
+    thread has started yet, then waits for the rest: a part queued behind another caller's (several threads
+    calling at once) or behind a pool thread that has not woken is done by the caller instead of waited for. Each
+    row is computed by the same loop either way, so the results are the same bit for bit.
     """
     pool, workers = _pool() if n >= PARALLEL_MIN else (None, 1)
     if pool is None:
         return part(0, n)
-    chunks = -(-n // CHUNK)
-    per = -(-chunks // workers) * CHUNK
+    per = -(-n // (chunk * workers * PARTS_PER_THREAD)) * chunk
     bounds = [(s, min(s + per, n)) for s in range(0, n, per)]
     futures = [(pool.submit(part, s, e), (s, e)) for s, e in bounds[1:]]
+    flags = []
     try:
-        flags = [part(*bounds[0])]
-        for f, (s, e) in futures:
+        flags.append(part(*bounds[0]))
+        for f, (s, e) in reversed(futures):
             flags.append(part(s, e) if f.cancel() else f.result())
     except BaseException:  # e.g. KeyboardInterrupt: no pool thread may still be writing when the caller moves on
         for f, _ in futures:
@@ -161,14 +173,14 @@ def rotate_by_matrix(m, v, what):
     def part(start, stop):
         ok = True
         with np.errstate(invalid="ignore", over="ignore"):  # a non-finite input is reported below, not warned about
-            for s in range(start, stop, CHUNK):
-                e = min(s + CHUNK, stop)
+            for s in range(start, stop, MATRIX_CHUNK):
+                e = min(s + MATRIX_CHUNK, stop)
                 o = out[s:e]
                 np.matmul(flat[s:e], mt, out=o)
                 ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
         return (ok,)
 
-    ok, = _over_chunks(flat.shape[0], part)
+    ok, = _over_chunks(flat.shape[0], part, MATRIX_CHUNK)
     if not ok and not np.isfinite(out).all():
         raise nonfinite_error(what)
     return out.reshape(v.shape)
@@ -206,8 +218,8 @@ def rotate_rows(q, d, v, what, check):
 
     q = (w, x, y, z) and d are component arrays that broadcast against v[..., 0]; ``check()`` raises the
     error for a non-unit input. When no broadcasting is needed the work, the unit test included, is done in
-    cache-sized chunks (as fast as scipy's compiled loop), a large batch's chunks shared among a few threads
-    (:func:`_over_chunks`); otherwise by the same formula on whole arrays.
+    cache-sized chunks (as fast as scipy's compiled loop), in the calling thread; otherwise by the same formula
+    on whole arrays.
     """
     comps = [np.asarray(c, dtype=float) for c in (q if d is None else (*q, *d))]
     try:
@@ -234,7 +246,9 @@ def rotate_rows(q, d, v, what, check):
                     ok = ok and bool(np.isfinite(np.add.reduce(o, axis=None)))
             return unit, ok
 
-        unit, ok = _over_chunks(n, part)
+        # one thread: ~45 numpy calls per chunk hand the GIL back and forth too often for a second thread to
+        # gain (measured under both BLAS settings: 1.2-1.4× slower with two threads, as the DQ transform)
+        unit, ok = part(0, n)
         if not unit:
             check()  # raises with the full message
         out = out.reshape(shape + (3,))
