@@ -205,3 +205,14 @@ def test_the_process_limit_is_read_once_from_the_environment():
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["1", "True"]
+
+
+def test_a_call_after_the_pool_is_shut_down_runs_on_the_calling_thread(rng, threads):
+    """At interpreter shutdown (an atexit handler) the pool takes no new work: the call still answers."""
+    Q, v, t = _poses(rng, N)
+    threads(1)
+    expected = Q[0].rotate(v)
+    threads(2)
+    Q[0].rotate(v)
+    K._POOL.shutdown(wait=True)
+    assert Q[0].rotate(v).tobytes() == expected.tobytes()

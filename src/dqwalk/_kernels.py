@@ -115,16 +115,25 @@ def _over_chunks(n, part, chunk=CHUNK):
         return part(0, n)
     per = -(-n // (chunk * workers * PARTS_PER_THREAD)) * chunk
     bounds = [(s, min(s + per, n)) for s in range(0, n, per)]
-    futures = [(pool.submit(part, s, e), (s, e)) for s, e in bounds[1:]]
-    flags = []
+    futures, flags = [], []
+
+    def settle():  # no pool thread may still be writing into the caller's arrays when the caller moves on
+        for f, _ in futures:
+            if not f.cancel():
+                f.exception()
+
+    try:
+        for s, e in bounds[1:]:
+            futures.append((pool.submit(part, s, e), (s, e)))
+    except RuntimeError:  # the pool is shut down (at interpreter exit, e.g. from an atexit handler)
+        settle()
+        return part(0, n)
     try:
         flags.append(part(*bounds[0]))
         for f, (s, e) in reversed(futures):
             flags.append(part(s, e) if f.cancel() else f.result())
-    except BaseException:  # e.g. KeyboardInterrupt: no pool thread may still be writing when the caller moves on
-        for f, _ in futures:
-            if not f.cancel():
-                f.exception()
+    except BaseException:  # e.g. KeyboardInterrupt
+        settle()
         raise
     return tuple(all(fl) for fl in zip(*flags))
 
