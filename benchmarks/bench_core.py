@@ -18,6 +18,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 import timeit
 
 import numpy as np
@@ -61,11 +62,19 @@ def label(setting: str, threads: int | None) -> str:
     return f"default BLAS threads ({threads if threads is not None else '?'})"
 
 
+#: seconds of rest before each timing: after a call, OpenBLAS's worker threads keep spinning on the other
+#: cores for about 0.1 s (seen with strace: no yield), so a contender timed right after scipy would find those
+#: cores taken; each contender is timed after the last one's threads have gone quiet
+REST = 0.15
+
+
 def best_times(fns: dict, repeat: int = 7, number: int = 1) -> dict:
-    """Best time per call of each function, the functions interleaved within every repeat."""
+    """Best time per call of each function, the functions interleaved within every repeat (so load on the
+    machine hurts both alike), each after a rest of :data:`REST` seconds."""
     best = {k: float("inf") for k in fns}
     for _ in range(repeat):
         for k, f in fns.items():
+            time.sleep(REST)
             best[k] = min(best[k], timeit.timeit(f, number=number) / number)
     return best
 
@@ -166,6 +175,9 @@ def worker_cpu_ticks() -> int | None:
         ticks = 0
         for tid in os.listdir("/proc/self/task"):
             if int(tid) != os.getpid():
+                with open(f"/proc/self/task/{tid}/comm") as f:
+                    if f.read().startswith("dqwalk-kernel"):  # dqwalk's own pool (_kernels), not BLAS's
+                        continue
                 with open(f"/proc/self/task/{tid}/stat") as f:
                     fields = f.read().rsplit(")", 1)[1].split()
                 ticks += int(fields[11]) + int(fields[12])  # utime + stime

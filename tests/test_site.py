@@ -85,11 +85,19 @@ class Visit:
         # MathJax typesets after load; its startup promise resolves when the page is done. Images are lazy:
         # scroll through the page so the shown ones load, then wait for them (hidden twin frames stay unloaded)
         page.evaluate(SCROLL_THROUGH)
-        page.evaluate("""async () => {
+        # (a lazy image the scroll passed too quickly would never start loading once scrolled away, and the
+        # wait below would last for ever: such images are made eager first, and the wait is bounded)
+        late = page.evaluate("""async () => {
             if (window.MathJax && MathJax.startup && MathJax.startup.promise) { await MathJax.startup.promise; }
-            await Promise.all([...document.images].filter(i => i.checkVisibility()).map(i => i.complete ? null :
+            const pending = [...document.images].filter(i => i.checkVisibility() && !i.complete);
+            pending.forEach(i => { i.loading = 'eager'; });
+            const loaded = Promise.all(pending.map(i => i.complete ? null :
                 new Promise(r => { i.addEventListener('load', r); i.addEventListener('error', r); })));
+            await Promise.race([loaded, new Promise(r => setTimeout(r, 20000))]);
+            return pending.filter(i => !i.complete).map(i => i.src.slice(-80));
         }""")
+        if late:
+            self.errors.append(f"images still loading after 20 s: {late[:3]}")
 
     def close(self):
         self.context.close()
