@@ -19,7 +19,8 @@ from dqwalk.engine import (align_signs, arm_locals, dual_quaternions_from_matric
                            mesh_from_arm, pack_dual_quaternions, pack_matrices, shader_lbs, skinning_matrices)
 from dqwalk.gltf import read_gltf, write_gltf
 from dqwalk.skinning import cylinder_arm
-from dqwalk.widgets.gpu import SHADERS, deform_view, listing, shader_source, skin_view, standalone_page
+from dqwalk.widgets.gpu import (SHADERS, deform_view, hlsl_core, listing, shader_source, skin_view,
+                               standalone_page)
 
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -45,17 +46,27 @@ def _core(src):
 
 
 @pytest.mark.parametrize("method", ["lbs", "dqs", "deform"])
-def test_hlsl_core_is_the_tested_glsl_core(method):
-    """The HLSL listing's core is the GLSL one with HLSL's names, so the browser test verifies it too."""
-    glsl, hlsl = _core(shader_source(SHADERS[method])), _core(shader_source(SHADERS[f"{method}_hlsl"]))
-    names = {"uvec4": "uint4", "vec4": "float4", "vec3": "float3", "vec2": "float2", "mat4": "float4x4",
-             "u_real": "BoneReal", "u_dual": "BoneDual", "u_bones": "Bone",
-             "u_q": "HandleDQ", "u_centre": "HandleCentre", "u_count": "HandleCount"}
-    # constructs whose meaning differs between the languages would make the name-for-name copy wrong
-    for trap in ("mat2", "mat3", "vec2(0.0)", "vec3(0.0)", "vec4(0.0)"):
-        assert trap not in glsl, trap
-    translated = re.sub(r"\b(" + "|".join(names) + r")\b", lambda m: names[m.group(1)], glsl)
-    assert translated == hlsl
+def test_hlsl_listing_gets_its_core_from_the_tested_glsl(method):
+    """The HLSL file holds no core of its own: its listing is the GLSL core with HLSL's names, written in, so
+    the browser test of the GLSL verifies it; no GLSL name is left in it."""
+    from importlib import resources
+    name = SHADERS[f"{method}_hlsl"]
+    on_disk = (resources.files("dqwalk") / "shaders" / name).read_text(encoding="utf-8")
+    assert "// -- begin core --" not in on_disk and f"// -- core of {SHADERS[method]} --" in on_disk
+    glsl, hlsl = _core(shader_source(SHADERS[method])), _core(shader_source(name))
+    assert hlsl == _core(hlsl_core(shader_source(SHADERS[method])) + "\n")
+    assert glsl != hlsl
+    for word in ("vec2", "vec3", "vec4", "mat4", "uvec4", "u_real", "u_dual", "u_bones", "u_q", "u_centre"):
+        assert not re.search(rf"\b{word}\b", hlsl), word
+    assert shader_source(name).count("// -- begin core --") == 1
+
+
+def test_hlsl_core_refuses_what_cannot_be_renamed_word_for_word():
+    core = "// -- begin core --\nmat3 r = mat3(1.0);\n// -- end core --"
+    with pytest.raises(ValueError, match="mat3"):
+        hlsl_core(core)
+    with pytest.raises(ValueError, match="no '// -- begin core --'"):
+        hlsl_core("void main() {}")
 
 
 def test_views_reject_bad_arguments_clearly():

@@ -14,15 +14,7 @@ uniform vec4 u_real[MAX_BONES];
 uniform vec4 u_dual[MAX_BONES];
 uniform mat4 u_view_proj;
 
-in vec3 a_position;
-in vec3 a_normal;
-in vec4 a_tangent;          // xyz tangent, w = handedness of the bitangent (glTF TANGENT)
-in uvec4 a_joints;          // glTF JOINTS_0
-in vec4 a_weights;          // glTF WEIGHTS_0, sum 1, influence 0 has the largest weight
-
-out vec3 v_position;        // world space: read back by transform feedback in the tests
-out vec3 v_normal;
-out vec4 v_tangent;
+// -- include skin_io.glsl --
 
 // -- begin core --
 // Blend the four bones' dual quaternions. Hemisphere fix: q and -q are the same bone, but not the same summand;

@@ -12,15 +12,7 @@ precision highp int;
 uniform mat4 u_bones[MAX_BONES];
 uniform mat4 u_view_proj;
 
-in vec3 a_position;
-in vec3 a_normal;
-in vec4 a_tangent;          // xyz tangent, w = handedness of the bitangent (glTF TANGENT)
-in uvec4 a_joints;          // glTF JOINTS_0
-in vec4 a_weights;          // glTF WEIGHTS_0, sum 1
-
-out vec3 v_position;        // world space: read back by transform feedback in the tests
-out vec3 v_normal;
-out vec4 v_tangent;
+// -- include skin_io.glsl --
 
 // -- begin core --
 // The blended matrix: not rigid in general (the candy wrapper is its rotation part shrinking).

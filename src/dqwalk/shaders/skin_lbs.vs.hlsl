@@ -1,6 +1,7 @@
 // Linear blend skinning (LBS), 4 influences per vertex: HLSL (Direct3D 11/12, vs_5_0).
-// The listing beside skin_lbs.vert.glsl: the block between "begin core" and "end core" is the GLSL one with
-// HLSL's type names (a test checks that they are the same code), so the browser test of the GLSL verifies it.
+// The listing beside skin_lbs.vert.glsl. Its core (from "begin core" to "end core") has one source, that GLSL
+// file: dqwalk.widgets.gpu.shader_source writes it in with HLSL's type names, so it is the code the
+// browser test runs.
 //
 // Bones: skinning matrices M = joint world x inverse bind in the column-vector convention, p' = mul(M, p).
 // Layout: a DirectXMath XMMATRIX is the transpose X = M^T (row vectors, p' = p X), stored row by row. HLSL's
@@ -20,35 +21,9 @@ cbuffer Camera : register(b1)
     float4x4 ViewProj;
 };
 
-struct VSIn
-{
-    float3 Position : POSITION;
-    float3 Normal   : NORMAL;
-    float4 Tangent  : TANGENT;
-    uint4  Joints   : BLENDINDICES;
-    float4 Weights  : BLENDWEIGHT;   // sum 1
-};
+// -- include skin_io.hlsl --
 
-struct VSOut
-{
-    float4 Clip     : SV_Position;
-    float3 Position : POSITION1;
-    float3 Normal   : NORMAL;
-    float4 Tangent  : TANGENT;
-};
-
-// -- begin core --
-// The blended matrix: not rigid in general (the candy wrapper is its rotation part shrinking).
-float4x4 lbs_matrix(uint4 j, float4 w) {
-    return w.x * Bone[j.x] + w.y * Bone[j.y] + w.z * Bone[j.z] + w.w * Bone[j.w];
-}
-
-// Normals: the blended matrix is not a rotation, so normals take its cofactor matrix, det M times the inverse
-// transpose, whose columns are cross products of M's columns c0, c1, c2; normalize fixes the length afterwards.
-float3 lbs_normal(float3 c0, float3 c1, float3 c2, float3 n) {
-    return n.x * cross(c1, c2) + n.y * cross(c2, c0) + n.z * cross(c0, c1);
-}
-// -- end core --
+// -- core of skin_lbs.vert.glsl --
 
 VSOut main(VSIn v)
 {

@@ -22,6 +22,7 @@ import base64
 import html
 import uuid
 import json
+import re
 import zlib
 from importlib import resources
 
@@ -29,8 +30,8 @@ import numpy as np
 
 from ..engine import SkinnedMesh, mesh_from_arm
 
-__all__ = ["SHADERS", "shader_source", "listing", "skin_view", "deform_view", "SkinView", "DeformView",
-           "standalone_page", "script_source", "shared_html"]
+__all__ = ["SHADERS", "HLSL_NAMES", "hlsl_core", "shader_source", "listing", "skin_view", "deform_view", "SkinView",
+           "DeformView", "standalone_page", "script_source", "shared_html"]
 
 #: The shader files, by role.
 SHADERS = {"lbs": "skin_lbs.vert.glsl", "dqs": "skin_dqs.vert.glsl", "frag": "skin.frag.glsl",
@@ -57,13 +58,51 @@ background:rgba(255,255,255,.55);pointer-events:auto;cursor:move;touch-action:no
 </style>"""
 
 
+#: GLSL's names → HLSL's in the shaders' core: the core is written once, in the GLSL file the browser runs, and
+#: the HLSL listing gets it with these names (whole words)
+HLSL_NAMES = {"uvec4": "uint4", "vec4": "float4", "vec3": "float3", "vec2": "float2", "mat4": "float4x4",
+              "u_real": "BoneReal", "u_dual": "BoneDual", "u_bones": "Bone",
+              "u_q": "HandleDQ", "u_centre": "HandleCentre", "u_count": "HandleCount"}
+#: constructs whose meaning differs between the two languages (HLSL's matrices are row-by-row where GLSL's are
+#: column-by-column; a one-number vector constructor is GLSL only): a core holding one cannot be renamed word
+#: for word
+GLSL_ONLY = ("mat2", "mat3", "vec2(0.0)", "vec3(0.0)", "vec4(0.0)")
+_CORE = re.compile(r"^// -- begin core --\n.*?^// -- end core --$", re.M | re.S)
+_CORE_SLOT = re.compile(r"^// -- core of (\S+\.glsl) --$", re.M)
+_INCLUDE = re.compile(r"^// -- include (\S+\.[gh]lsl) --\n", re.M)
+
+
+def hlsl_core(glsl: str) -> str:
+    """The core of a GLSL shader (from ``// -- begin core --`` to ``// -- end core --``) with HLSL's names.
+
+    >>> print(hlsl_core("// -- begin core --\\nvec3 f(vec4 q) { return q.xyz; }\\n// -- end core --"))
+    // -- begin core --
+    float3 f(float4 q) { return q.xyz; }
+    // -- end core --
+    """
+    m = _CORE.search(glsl)
+    if m is None:
+        raise ValueError("hlsl_core: the GLSL source has no '// -- begin core --' ... '// -- end core --' block")
+    core = m.group(0)
+    traps = [t for t in GLSL_ONLY if t in core]
+    if traps:
+        raise ValueError(f"hlsl_core: the core uses {traps}, which HLSL reads differently: rename by hand")
+    return re.sub(r"\b(" + "|".join(HLSL_NAMES) + r")\b", lambda w: HLSL_NAMES[w.group(1)], core)
+
+
 def shader_source(name: str) -> str:
-    """The text of one shader file of ``dqwalk/shaders/`` (e.g. ``"skin_dqs.vert.glsl"``)."""
+    """The text of one shader of ``dqwalk/shaders/`` (e.g. ``"skin_dqs.vert.glsl"``), as it runs and is listed.
+
+    Each piece has one source: a line ``// -- include X --`` is replaced by the text of the file X (the
+    declarations both skinning shaders share), and an HLSL file's line ``// -- core of X.glsl --`` by
+    :func:`hlsl_core` of that GLSL file."""
     files = resources.files("dqwalk") / "shaders"
     names = sorted(p.name for p in files.iterdir() if p.name.endswith((".glsl", ".hlsl")))
     if name not in names:
         raise ValueError(f"shader_source: expected one of {names}, got {name!r}")
-    return (files / name).read_text(encoding="utf-8")
+    text = (files / name).read_text(encoding="utf-8")
+    text = _INCLUDE.sub(lambda m: shader_source(m.group(1)), text)
+    return _CORE_SLOT.sub(lambda m: hlsl_core(shader_source(m.group(1))), text)
 
 
 def script_source() -> str:
