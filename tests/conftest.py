@@ -23,10 +23,9 @@ def rng(request):
 
 
 # --- the built site (_build/html) in headless Chromium: tests/test_site.py, tests/test_site_controls.py ---------
-import functools  # noqa: E402
-import http.server  # noqa: E402
 import pathlib  # noqa: E402
-import threading  # noqa: E402
+
+from nbtools import serve  # noqa: E402
 
 SITE_HTML = pathlib.Path(__file__).resolve().parents[1] / "_build" / "html"
 CHROMIUM = "/usr/bin/chromium"
@@ -34,22 +33,13 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
                   "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):  # keep pytest's output clean
-        pass
-
-
 @pytest.fixture(scope="module")
 def server(request):
     """The built site served on 127.0.0.1 for one test module: its base URL. The module's ``require_site()``,
     when it has one, runs first (it fails or skips the test when the site was not built)."""
     getattr(request.module, "require_site", lambda: None)()
-    handler = functools.partial(_QuietHandler, directory=str(SITE_HTML))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
-    httpd.server_close()
+    with serve(SITE_HTML) as url:
+        yield url
 
 
 @pytest.fixture(scope="module")

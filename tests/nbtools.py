@@ -1,9 +1,13 @@
-"""Helpers for tests that read the course notebooks (not a test module itself)."""
+"""Helpers for tests that read the course notebooks and what is built from them (not a test module itself)."""
 from __future__ import annotations
 
+import contextlib
+import functools
+import http.server
 import json
 import pathlib
 import re
+import threading
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -70,3 +74,22 @@ def solution_namespace(notebook, exercise_id, extra_cells=()):
 
 def _strip_magics(src: str) -> str:
     return "\n".join(line for line in src.splitlines() if not line.lstrip().startswith(("%", "!")))
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):  # keep pytest's output clean
+        pass
+
+
+@contextlib.contextmanager
+def serve(directory):
+    """A folder (the built site, the slide decks) served on 127.0.0.1, quietly, on a free port, while the block
+    runs: its base URL."""
+    handler = functools.partial(_QuietHandler, directory=str(directory))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    try:
+        yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    finally:
+        httpd.shutdown()
+        httpd.server_close()

@@ -2,15 +2,12 @@
 every slide with →, fit the screen (or scroll visibly), render exercises as exercises and carry speaker notes."""
 from __future__ import annotations
 
-import functools
 import re
-import http.server
-import threading
 import urllib.parse
 
 import pytest
 
-from nbtools import BUILD
+from nbtools import BUILD, serve
 
 SLIDES = BUILD / "slides"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -21,19 +18,11 @@ pytestmark = pytest.mark.site
 
 @pytest.fixture(scope="module")
 def server():
+    """The slide decks served on 127.0.0.1: their base URL."""
     if not (SLIDES / "00_roadmap.slides.html").exists():
         pytest.fail(f"no slide decks in {SLIDES}: run `make slides` first")
-    handler = functools.partial(_Quiet, directory=str(SLIDES))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
-    httpd.server_close()
-
-
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
+    with serve(SLIDES) as url:
+        yield url
 
 
 def test_every_chapter_has_a_deck():
