@@ -141,12 +141,22 @@ Object.defineProperty(WebSocket.prototype, 'onmessage', {
 """
 
 
+#: JupyterLab's own unhandled rejections, kept apart from the course's errors: with ipykernel 7, Lab asks a new
+#: kernel for a subshell and cancels the request when its connection is replaced while the kernel starts (seen
+#: once in CI with two notebooks opened in one page); nothing of the course runs in that path
+LAB_OWN_ERRORS = ("Canceled future for create_subshell_request",)
+
+
 def new_page(b):
     ctx = b.new_context(viewport={"width": 1300, "height": 900})
     page = ctx.new_page()
     page.add_init_script(WS_PROBE)
-    page.errors = []
-    page.on("pageerror", lambda e: page.errors.append(str(e)))
+    page.errors, page.lab_errors = [], []
+
+    def on_error(e):
+        text = str(e)
+        (page.lab_errors if any(k in text for k in LAB_OWN_ERRORS) else page.errors).append(text)
+    page.on("pageerror", on_error)
     return page
 
 
